@@ -1,0 +1,121 @@
+"""The device: a hull, a rigid-body mass and its degrees of freedom.
+
+One Device feeds every model (BEM, frequency domain, Cummins, SPH). SI units, z up,
+still water at z = 0; the hull is given at its design (equilibrium) position.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import SceneError, check_range
+from .hull import AxisymmetricHull, MeshHull
+
+DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+RHO_WATER = 1000.0
+GRAVITY = 9.81
+
+
+@dataclass(frozen=True)
+class Hydrostatics:
+    """Linear hydrostatics at the design position."""
+
+    volume: float  # displaced volume [m^3]
+    waterplane_area: float  # [m^2]
+    center_of_buoyancy: np.ndarray  # (x, y, z) [m]
+    stiffness: float  # heave stiffness rho*g*A_wp [N/m]
+    displaced_mass: float  # rho*V [kg]
+
+    def as_dict(self) -> dict:
+        return {
+            "volume": self.volume,
+            "waterplane_area": self.waterplane_area,
+            "center_of_buoyancy": self.center_of_buoyancy.tolist(),
+            "stiffness": self.stiffness,
+            "displaced_mass": self.displaced_mass,
+        }
+
+
+@dataclass(frozen=True)
+class Device:
+    """A floating rigid body: hull, mass [kg], centre of gravity [m], inertia [kg m^2], DOFs."""
+
+    hull: AxisymmetricHull | MeshHull
+    mass: float
+    dofs: tuple = ("heave",)
+    center_of_gravity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    inertia: np.ndarray | None = None
+    name: str = "device"
+    rho: float = RHO_WATER
+    g: float = GRAVITY
+
+    def __post_init__(self):
+        check_range("device.mass", self.mass, 0.0, low_open=True)
+        check_range("device.rho", self.rho, 1.0)
+        check_range("device.g", self.g, 0.0, low_open=True)
+        dofs = tuple(self.dofs)
+        bad = [d for d in dofs if d not in DOF_NAMES]
+        if bad or not dofs or len(set(dofs)) != len(dofs):
+            raise SceneError("device.dofs", f"{list(dofs)} is not allowed; choose distinct names from {list(DOF_NAMES)}")
+        object.__setattr__(self, "dofs", dofs)
+        cog = np.asarray(self.center_of_gravity, dtype=float).reshape(3)
+        object.__setattr__(self, "center_of_gravity", cog)
+        if self.inertia is None:
+            object.__setattr__(self, "inertia", self._default_inertia())
+        else:
+            inertia = np.asarray(self.inertia, dtype=float)
+            if inertia.shape == (3,):
+                inertia = np.diag(inertia)
+            if inertia.shape != (3, 3) or np.any(np.linalg.eigvalsh(0.5 * (inertia + inertia.T)) <= 0):
+                raise SceneError("device.inertia", "must be 3 positive moments or a positive-definite 3x3 matrix [kg m^2]")
+            object.__setattr__(self, "inertia", inertia)
+
+    def _default_inertia(self) -> np.ndarray:
+        """Inertia of a uniform solid cylinder spanning the hull's radius and height."""
+        r = self.hull.max_radius
+        h = self.hull.z_top + self.hull.draft
+        ixx = self.mass * (3 * r**2 + h**2) / 12.0
+        return np.diag([ixx, ixx, 0.5 * self.mass * r**2])
+
+    @property
+    def is_axisymmetric(self) -> bool:
+        return isinstance(self.hull, AxisymmetricHull)
+
+    def hydrostatics(self) -> Hydrostatics:
+        vol = self.hull.submerged_volume(0.0)
+        awp = self.hull.waterplane_area(0.0)
+        return Hydrostatics(
+            volume=vol,
+            waterplane_area=awp,
+            center_of_buoyancy=self.hull.center_of_buoyancy(0.0),
+            stiffness=self.rho * self.g * awp,
+            displaced_mass=self.rho * vol,
+        )
+
+    def submerged_volume(self, z: float) -> float:
+        """Exact displaced volume [m^3] at heave offset z [m] (body raised by z)."""
+        return self.hull.submerged_volume(z)
+
+    def restoring_force(self, z: float) -> float:
+        """Nonlinear heave force buoyancy - weight [N] at heave offset z, from the real hull."""
+        return self.rho * self.g * self.hull.submerged_volume(z) - self.mass * self.g
+
+    def restoring_table(self, amplitude: float, n: int = 401):
+        """(z, F) table of :meth:`restoring_force` over [-amplitude, amplitude] for fast lookup."""
+        z = np.linspace(-amplitude, amplitude, n)
+        return z, np.array([self.restoring_force(zi) for zi in z])
+
+
+def wavebot(freeboard: float = 0.2, mass: float = 858.0) -> Device:
+    """The Sandia 1/17-scale WaveBot float (reference/wavebot_paper.json).
+
+    Vertical cylinder r = 0.88 m from above the waterline to z = -0.16 m, cone to r = 0.35 m
+    at z = -0.53 m, flat bottom; 858 kg; heave only. ``freeboard`` [m] is the dry height of
+    the cylinder above z = 0 (not wetted in linear theory; used by nonlinear hydrostatics
+    and SPH).
+    """
+    check_range("device.freeboard", freeboard, 0.0, low_open=True)
+    profile = [(0.0, freeboard), (0.88, freeboard), (0.88, -0.16), (0.35, -0.53), (0.0, -0.53)]
+    return Device(AxisymmetricHull(np.array(profile), name="WaveBot"), mass=mass, name="WaveBot")
