@@ -108,6 +108,34 @@ class Device:
         return z, np.array([self.restoring_force(zi) for zi in z])
 
 
+def float_device(radius: float = 0.88, wall_draft: float = 0.16, cone_depth: float = 0.37,
+                 bottom_radius: float = 0.35, mass: float | None = None, freeboard: float = 0.2,
+                 name: str = "float") -> Device:
+    """The WaveBot family: a vertical cylinder over a truncated cone with a flat bottom.
+
+    ``radius`` [m] of the cylinder, which runs from ``freeboard`` above the waterline down to
+    ``-wall_draft``; a cone of height ``cone_depth`` narrows it to ``bottom_radius``. With
+    ``mass=None`` the float is neutrally buoyant at z = 0 (mass = rho * displaced volume).
+    """
+    check_range("device.radius", radius, 0.0, low_open=True)
+    check_range("device.wall_draft", wall_draft, 0.0)
+    check_range("device.cone_depth", cone_depth, 0.0)
+    check_range("device.bottom_radius", bottom_radius, 0.0, radius)
+    check_range("device.freeboard", freeboard, 0.0, low_open=True)
+    if wall_draft + cone_depth <= 0:
+        raise SceneError("device.cone_depth", "wall_draft + cone_depth must be > 0: the hull needs a submerged part")
+    draft = wall_draft + cone_depth
+    pts = [(0.0, freeboard), (radius, freeboard), (radius, -wall_draft)]
+    if cone_depth > 0:
+        pts.append((bottom_radius, -draft))
+    if pts[-1][0] > 0:
+        pts.append((0.0, -draft))
+    hull = AxisymmetricHull(np.array(pts), name=name)
+    if mass is None:
+        mass = RHO_WATER * hull.submerged_volume(0.0)
+    return Device(hull, mass=mass, name=name)
+
+
 def wavebot(freeboard: float = 0.2, mass: float = 858.0) -> Device:
     """The Sandia 1/17-scale WaveBot float (reference/wavebot_paper.json).
 
@@ -116,6 +144,4 @@ def wavebot(freeboard: float = 0.2, mass: float = 858.0) -> Device:
     the cylinder above z = 0 (not wetted in linear theory; used by nonlinear hydrostatics
     and SPH).
     """
-    check_range("device.freeboard", freeboard, 0.0, low_open=True)
-    profile = [(0.0, freeboard), (0.88, freeboard), (0.88, -0.16), (0.35, -0.53), (0.0, -0.53)]
-    return Device(AxisymmetricHull(np.array(profile), name="WaveBot"), mass=mass, name="WaveBot")
+    return float_device(0.88, 0.16, 0.37, 0.35, mass=mass, freeboard=freeboard, name="WaveBot")

@@ -94,7 +94,7 @@ class HydroData:
         import h5py
 
         path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
         with h5py.File(tmp, "w") as f:
             f.attrs["format"] = FORMAT
             f.attrs["version"] = VERSION
@@ -174,7 +174,7 @@ class HydroData:
             return out / (self.rho * self.g)
 
         path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
         with h5py.File(tmp, "w") as f:
             b = f"{body_name}"
             f[f"{b}/hydro_coeffs/added_mass/all"] = am
