@@ -1,0 +1,140 @@
+"""Viscous correction of the potential-flow heave model, estimated from SPH runs.
+
+Potential flow has no viscous loss, so the intrinsic impedance measured in SPH (or in the
+tank) has a larger real part than the BEM one. The excess is modelled as a linear friction
+plus a quadratic drag, turned into an equivalent linear damping by its describing function:
+
+    Re(Zi_sph - Zi_bem)(omega, v) = b_f(omega) + c_v * 0.5 * rho * Cd * A_p
+
+with c_v = 8/(3*pi) * |v| for a monochromatic motion of velocity amplitude |v|, and
+c_v = sqrt(8/pi) * sigma_v for a multisine (stochastic linearisation, sigma_v the velocity
+standard deviation). ``b_f`` is a constant or a low-degree polynomial in omega [N s/m];
+``Cd`` >= 0 and ``A_p`` is the projected (waterplane) area [m^2]. A single amplitude cannot
+separate the two parts (they are then collinear): the fit keeps b_f and sets Cd = 0, and
+says so in ``notes``.
+
+The fast model uses the correction as an equivalent damping in the frequency domain and as
+a true quadratic force ``-0.5*rho*Cd*A_p*|v|*v`` (plus ``-b_f*v``) in the Cummins model.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SceneError
+
+FORMAT = "wectool-correction"
+
+
+def describing_factor(v_amplitude, multisine: bool = False):
+    """c_v: equivalent-damping factor of |v|*v for a harmonic (or Gaussian) velocity."""
+    v = np.abs(np.asarray(v_amplitude, dtype=float))
+    return math.sqrt(8 / math.pi) * v if multisine else 8 / (3 * math.pi) * v
+
+
+@dataclass
+class ViscousCorrection:
+    """b_f(omega) = polyval(b_f_coeffs, omega) [N s/m] plus quadratic drag Cd on area [m^2]."""
+
+    b_f_coeffs: np.ndarray
+    cd: float
+    area: float
+    rho: float = 1000.0
+    residual_rms: float = 0.0
+    notes: str = ""
+    provenance: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.b_f_coeffs = np.atleast_1d(np.asarray(self.b_f_coeffs, dtype=float))
+
+    def b_f(self, omega):
+        """Linear friction [N s/m] at omega [rad/s]."""
+        return np.polyval(self.b_f_coeffs, np.asarray(omega, dtype=float))
+
+    def equivalent_damping(self, omega, v_amplitude, multisine: bool = False):
+        """Linear damping [N s/m] equivalent to the correction at velocity amplitude |v|."""
+        return self.b_f(omega) + describing_factor(v_amplitude, multisine) * 0.5 * self.rho * self.cd * self.area
+
+    def force(self, v, omega_ref: float | None = None):
+        """Time-domain correction force [N] on the float at velocity v [m/s].
+
+        A frequency-dependent b_f has no single time-domain value: it is taken at the
+        dominant frequency ``omega_ref`` [rad/s], which is then required.
+        """
+        if len(self.b_f_coeffs) > 1 and omega_ref is None:
+            raise SceneError("correction.omega_ref", "b_f depends on frequency: give the dominant frequency for a time-domain run")
+        b = float(self.b_f(omega_ref if omega_ref is not None else 0.0))
+        v = np.asarray(v, dtype=float)
+        return -b * v - 0.5 * self.rho * self.cd * self.area * np.abs(v) * v
+
+    def save(self, path: str | Path) -> Path:
+        import h5py
+
+        path = Path(path)
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+        with h5py.File(tmp, "w") as f:
+            f.attrs["format"] = FORMAT
+            f["b_f_coeffs"] = self.b_f_coeffs
+            for key in ("cd", "area", "rho", "residual_rms"):
+                f.attrs[key] = getattr(self, key)
+            f.attrs["notes"] = self.notes
+            f.attrs["provenance"] = json.dumps(self.provenance, default=str)
+        os.replace(tmp, path)
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "ViscousCorrection":
+        import h5py
+
+        path = Path(path)
+        if not path.is_file():
+            raise SceneError(str(path), "correction file not found")
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("format") != FORMAT:
+                raise SceneError(str(path), f"is not a {FORMAT} file")
+            return cls(b_f_coeffs=f["b_f_coeffs"][()], cd=float(f.attrs["cd"]), area=float(f.attrs["area"]),
+                       rho=float(f.attrs["rho"]), residual_rms=float(f.attrs["residual_rms"]),
+                       notes=str(f.attrs["notes"]), provenance=json.loads(f.attrs["provenance"]))
+
+
+def fit_correction(omega, delta_re, v_factor, area: float, rho: float = 1000.0, degree: int = 0,
+                   weights=None, provenance: dict | None = None) -> ViscousCorrection:
+    """Least-squares fit of Re(Zi_sph - Zi_bem) = b_f(omega) + v_factor * 0.5*rho*Cd*area.
+
+    ``omega`` [rad/s], ``delta_re`` [N s/m] and ``v_factor`` (the describing factor c_v of
+    each observation, see :func:`describing_factor`) are arrays of the same length. Cd is
+    constrained to >= 0; it is fitted only when the observations span more than one
+    amplitude (c_v varying by more than 10 % at a given frequency class), otherwise set to 0.
+    """
+    from scipy.optimize import lsq_linear
+
+    omega, delta_re, v_factor = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (omega, delta_re, v_factor))
+    if not (omega.shape == delta_re.shape == v_factor.shape) or omega.size == 0:
+        raise SceneError("correction", "omega, delta_re and v_factor must be non-empty arrays of one length")
+    if not np.all(np.isfinite(delta_re)):
+        raise SceneError("correction", "the impedance difference contains non-finite values")
+    degree = min(int(degree), max(len(np.unique(omega)) - 1, 0))
+    w = np.ones_like(omega) if weights is None else np.asarray(weights, dtype=float)
+    scale = float(np.max(omega)) or 1.0
+    cols = [(omega / scale) ** p for p in range(degree, -1, -1)]
+    spread = np.ptp(v_factor) / max(np.max(np.abs(v_factor)), 1e-300)
+    fit_cd = spread > 0.1 and len(omega) > degree + 1
+    notes = "" if fit_cd else "one velocity amplitude only: Cd not identifiable, fitted as linear friction"
+    if fit_cd:
+        cols.append(v_factor * 0.5 * rho * area)
+    a = np.stack(cols, axis=1) * w[:, None]
+    lower = [-np.inf] * (degree + 1) + ([0.0] if fit_cd else [])
+    upper = [np.inf] * len(lower)
+    sol = lsq_linear(a, delta_re * w, bounds=(lower, upper))
+    coeffs = sol.x[: degree + 1] / scale ** np.arange(degree, -1, -1)
+    cd = float(sol.x[-1]) if fit_cd else 0.0
+    resid = a @ sol.x - delta_re * w
+    return ViscousCorrection(b_f_coeffs=coeffs, cd=cd, area=area, rho=rho,
+                             residual_rms=float(np.sqrt(np.mean(resid**2))), notes=notes,
+                             provenance=provenance or {})
