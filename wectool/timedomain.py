@@ -1,0 +1,583 @@
+"""Cummins time-domain heave model: radiation impulse response, state-space fit, solver.
+
+SI units, z up, still water at z = 0. The equation (DESIGN.md):
+
+    (M + A_inf) z'' + int_0^t K(t - tau) z'(tau) dtau + F_hs(z) = F_exc + F_ext + F_pto + F_visc
+
+    K(t) = (2/pi) int_0^inf B(w) cos(w t) dw,      K(iw) = B(w) + i w (A(w) - A_inf)
+
+The memory integral is replaced by a fitted state-space model xi' = Ar xi + Br v,
+F_rad = -Cr xi (frequency-domain identification after Perez & Fossen), or evaluated directly
+(``radiation="convolution"``, for checking). F_hs is -K_hs z or, with nonlinear hydrostatics,
+rho g V(z) - M g from the hull's exact submerged volume; F_visc = -b_f v - 0.5 rho cd A_p |v| v.
+The integrator is a fixed-step RK4 over the augmented state (z, v, xi) in numba.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit, prange
+from scipy.interpolate import CubicSpline
+
+from .control.pto import _ramp
+from .errors import InstabilityError, SceneError, check_range
+from .model import Correction, HeaveCoefficients
+from .waves import IrregularWave, RegularWave
+
+# --- impulse response and A_inf ----------------------------------------------------------
+
+
+def _damping_nodes(omega, damping, fine: float = 0.01, tail_factor: float = 20.0):
+    """Nodes (w, B) of a piecewise-linear B(w) on [0, tail_factor*w_max]: B(0) = 0, a cubic
+    spline of the data on a grid of spacing ``fine`` [rad/s], then a power-law tail
+    B_N (w_N/w)^p with p fitted (log-log) to the top 10 % of the band, clamped to [2, 12]."""
+    w, b = np.asarray(omega, float), np.asarray(damping, float)
+    wf = np.linspace(w[0], w[-1], max(len(w), int(math.ceil((w[-1] - w[0]) / fine)) + 1))
+    bf = CubicSpline(w, b)(wf) if len(w) >= 4 else np.interp(wf, w, b)
+    nodes_w, nodes_b = [np.array([0.0]), wf], [np.array([0.0]), bf]
+    top = w >= w[0] + 0.9 * (w[-1] - w[0])
+    if b[-1] > 0 and np.count_nonzero(top) >= 2 and np.all(b[top] > 0):
+        p = -np.polyfit(np.log(w[top]), np.log(b[top]), 1)[0]
+        p = float(np.clip(p, 2.0, 12.0))
+        wt = np.geomspace(w[-1], tail_factor * w[-1], 400)[1:]
+        nodes_w.append(wt)
+        nodes_b.append(bf[-1] * (w[-1] / wt) ** p)
+    return np.concatenate(nodes_w), np.concatenate(nodes_b)
+
+
+def radiation_irf(omega, damping, t):
+    """K(t) [N/m/s... N s/m per s] = (2/pi) int B(w) cos(w t) dw, exact for the piecewise-linear
+    B of :func:`_damping_nodes` (Filon-type: each segment integrated in closed form)."""
+    wn, bn = _damping_nodes(omega, damping)
+    t = np.atleast_1d(np.asarray(t, float))
+    s = np.diff(bn) / np.diff(wn)
+    out = np.empty_like(t)
+    for i, ti in enumerate(t):
+        if ti < 1e-9:
+            out[i] = np.trapezoid(bn, wn)
+            continue
+        edge = bn[-1] * np.sin(wn[-1] * ti) / ti - bn[0] * np.sin(wn[0] * ti) / ti
+        out[i] = edge + np.sum(s * (np.cos(wn[1:] * ti) - np.cos(wn[:-1] * ti))) / ti**2
+    return 2.0 / np.pi * out
+
+
+def kramers_kronig_added_mass(omega, damping, at):
+    """A(w) - A_inf = (2/pi) PV int B(nu)/(nu^2 - w^2) dnu at frequencies ``at`` [rad/s].
+
+    This is Ogilvie's relation A(w) = A_inf - (1/w) int_0^inf K(t) sin(w t) dt with K(t) the
+    cosine transform of B, evaluated in closed form per segment of the piecewise-linear B
+    
+    """
+    wn, bn = _damping_nodes(omega, damping)
+    a, b = wn[:-1], wn[1:]
+    s = np.diff(bn) / np.diff(wn)
+    alpha = bn[:-1] - s * a
+    out = []
+    for w in np.atleast_1d(np.asarray(at, float)):
+        c1 = (alpha + s * w) / (2 * w)
+        c2 = (s * w - alpha) / (2 * w)
+        # at a node w the ln|0| terms of the two adjacent segments cancel (B is continuous)
+        db, da = np.abs(b - w), np.abs(a - w)
+        val = c1 * (np.log(np.where(db > 0, db, 1.0)) - np.log(np.where(da > 0, da, 1.0)))
+        val += c2 * np.log((b + w) / (a + w))
+        out.append(np.sum(val))
+    return 2.0 / np.pi * np.array(out)
+
+
+def added_mass_inf(hydro) -> float:
+    """Heave A_inf [kg]: the HydroData field if finite, else Ogilvie's relation (the median
+    over the band of A(w) - (A(w) - A_inf)_KK, at the midpoints of the data grid)."""
+    i = hydro.dof_index("heave")
+    a_inf = float(hydro.added_mass_inf[i, i])
+    if math.isfinite(a_inf):
+        return a_inf
+    a, b, _, _ = hydro.heave()
+    w = hydro.omega
+    mid = 0.5 * (w[1:] + w[:-1])
+    a_mid = CubicSpline(w, a)(mid) if len(w) >= 4 else np.interp(mid, w, a)
+    return float(np.median(a_mid - kramers_kronig_added_mass(w, b, mid)))
+
+
+# --- state-space radiation model ---------------------------------------------------------
+
+
+@dataclass
+class RadiationStateSpace:
+    """K(s) = Cr (sI - Ar)^-1 Br, the radiation force on the body being -Cr xi.
+
+    ``num``/``den`` are P and Q in the normalised variable sigma = s/omega0 (highest power
+    first, Q monic) with K(s) = k_scale * P(sigma)/Q(sigma). ``error`` is the fit's
+    max |K_fit - K| / max |K| over the fitted band, ``min_damping`` the smallest Re K_fit(iw)
+    on a wide grid (passive: >= 0).
+    """
+
+    Ar: np.ndarray
+    Br: np.ndarray
+    Cr: np.ndarray
+    a_inf: float
+    omega0: float
+    k_scale: float
+    num: np.ndarray
+    den: np.ndarray
+    error: float
+    band: tuple
+    min_damping: float
+    passive: bool
+
+    @property
+    def order(self) -> int:
+        return len(self.Br)
+
+    def transfer(self, omega):
+        """K(i w) [N s/m]."""
+        sig = 1j * np.asarray(omega, float) / self.omega0
+        return self.k_scale * np.polyval(self.num, sig) / np.polyval(self.den, sig)
+
+    def damping(self, omega):
+        return self.transfer(omega).real
+
+    def added_mass(self, omega):
+        w = np.asarray(omega, float)
+        return self.a_inf + self.transfer(w).imag / w
+
+    def irf(self, t):
+        """K(t) of the fitted model, Cr exp(Ar t) Br."""
+        lam, vec = np.linalg.eig(self.Ar)
+        cv = self.Cr @ vec
+        vb = np.linalg.solve(vec, self.Br)
+        return np.real(np.exp(np.multiply.outer(np.atleast_1d(t), lam)) @ (cv * vb))
+
+
+def _levy_fit(sig, kn, n, iterations=30):
+    """Sanathanan-Koerner iterated linear LS for P(sig)/Q(sig), deg P = n-1, P(0) = 0, Q monic."""
+    w = np.ones(len(sig))
+    q = None
+    for _ in range(iterations):
+        # unknowns: p_1..p_{n-1} (P = sum p_j sig^j), q_0..q_{n-1}
+        cols = [sig**j for j in range(1, n)] + [-kn * sig**j for j in range(n)]
+        m = np.column_stack(cols) * w[:, None]
+        rhs = kn * sig**n * w
+        x, *_ = np.linalg.lstsq(np.vstack([m.real, m.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)
+        q = np.concatenate([[1.0], x[n - 1:][::-1]])  # highest power first
+        w = 1.0 / np.maximum(np.abs(np.polyval(q, sig)), 1e-12)
+    return q
+
+
+def _numerator_for(sig, kn, q, n):
+    """Best P (P(0) = 0, degree n-1) for a fixed denominator Q, linear LS on K - P/Q."""
+    qv = np.polyval(q, sig)
+    m = np.column_stack([sig**j / qv for j in range(1, n)]) if n > 1 else np.zeros((len(sig), 0))
+    x, *_ = np.linalg.lstsq(np.vstack([m.real, m.imag]), np.concatenate([kn.real, kn.imag]), rcond=None)
+    return np.concatenate([x[::-1], [0.0]])  # p_{n-1} .. p_1, p_0 = 0
+
+
+def fit_radiation(hydro, tol: float = 0.01, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
+    """Fit a stable, passive state-space model to K(iw) = B + iw(A - A_inf) over the data band.
+
+    Orders 2..max_order are tried; the smallest whose error max|K_fit - K|/max|K| <= ``tol``
+    and whose Re K_fit(iw) >= -1e-3 max|K| on [0.01 w_min, 100 w_max] is kept (else the most
+    accurate one, with a warning). Unstable poles are reflected into the left half plane and
+    the numerator refitted, so the model is always stable.
+    """
+    check_range("fit.tol", tol, 0.0, 1.0, low_open=True)
+    a, b, _, _ = hydro.heave()
+    w = hydro.omega
+    a_inf = added_mass_inf(hydro) if a_inf is None else float(a_inf)
+    wf = np.linspace(w[0], w[-1], 300)
+    af = CubicSpline(w, a)(wf) if len(w) >= 4 else np.interp(wf, w, a)
+    bf = CubicSpline(w, b)(wf) if len(w) >= 4 else np.interp(wf, w, b)
+    kf = bf + 1j * wf * (af - a_inf)
+    omega0 = float(wf[np.argmax(np.abs(kf))])
+    k_scale = float(np.max(np.abs(kf)))
+    sig, kn = 1j * wf / omega0, kf / k_scale
+    wide = 1j * np.geomspace(0.01 * w[0], 100 * w[-1], 2000) / omega0
+    best = None
+    for n in range(2, max_order + 1):
+        q = _levy_fit(sig, kn, n)
+        roots = np.roots(q)
+        roots = np.where(roots.real >= 0, -np.abs(roots.real) - 1e-6 + 1j * roots.imag, roots)
+        q = np.real(np.poly(roots))
+        p = _numerator_for(sig, kn, q, n)
+        err = float(np.max(np.abs(np.polyval(p, sig) / np.polyval(q, sig) - kn)))
+        min_re = float(np.min((np.polyval(p, wide) / np.polyval(q, wide)).real))
+        ok = err <= tol and min_re >= -1e-3
+        if best is None or (ok and not best[4]) or (ok == best[4] and err < best[2] and not best[4]):
+            best = (p, q, err, min_re, ok, n)
+        if ok:
+            break
+    p, q, err, min_re, ok, n = best
+    if not ok:
+        warnings.warn(f"radiation fit: order {n} reaches error {err:.3g} (tol {tol:g}), "
+                      f"min Re K = {min_re * k_scale:.3g} N s/m", stacklevel=2)
+    # controllable canonical form in sigma, then s = omega0*sigma
+    ah = np.zeros((n, n))
+    ah[0, :] = -q[1:]
+    ah[1:, :-1] = np.eye(n - 1)
+    bh = np.zeros(n)
+    bh[0] = 1.0
+    ch = np.asarray(p[1:] if len(p) > n else p, float)[-n:]
+    return RadiationStateSpace(Ar=omega0 * ah, Br=omega0 * bh, Cr=k_scale * ch, a_inf=a_inf, omega0=omega0,
+                               k_scale=k_scale, num=np.trim_zeros(p, "f"), den=q, error=err,
+                               band=(float(w[0]), float(w[-1])), min_damping=min_re * k_scale,
+                               passive=min_re >= -1e-3)
+
+
+# --- closed loop as an LTI system --------------------------------------------------------
+
+
+def closed_loop_matrices(m_total: float, k_hs: float, b_lin: float, rad: RadiationStateSpace,
+                         k_pto: float, b_pto: float):
+    """(A, B, C) of x = (z, v, xi), input a force on the float, outputs (z, v), with the PI
+    law F_pto = k z + b v closed: m_total v' = -(K_hs - k) z - (b_lin - b) v - Cr xi + F."""
+    n = rad.order
+    a = np.zeros((n + 2, n + 2))
+    a[0, 1] = 1.0
+    a[1, 0] = -(k_hs - k_pto) / m_total
+    a[1, 1] = -(b_lin - b_pto) / m_total
+    a[1, 2:] = -rad.Cr / m_total
+    a[2:, 1] = rad.Br
+    a[2:, 2:] = rad.Ar
+    bm = np.zeros((n + 2, 1))
+    bm[1, 0] = 1.0 / m_total
+    c = np.zeros((2, n + 2))
+    c[0, 0] = c[1, 1] = 1.0
+    return a, bm, c
+
+
+def closed_loop_system(m_total, k_hs, b_lin, rad, k_pto, b_pto):
+    """python-control StateSpace of :func:`closed_loop_matrices` (its ``poles()`` decide)."""
+    import control
+
+    a, bm, c = closed_loop_matrices(m_total, k_hs, b_lin, rad, k_pto, b_pto)
+    return control.ss(a, bm, c, np.zeros((2, 1)))
+
+
+def characteristic_polynomial(m_total, k_hs, b_lin, rad):
+    """Closed-loop characteristic polynomial chi(sigma) = c0 + k*ck + b*cb, sigma = s/omega0.
+
+    chi = (m w0^2 sig^2 + (b_lin - b) w0 sig + K_hs - k) Q(sig) + k_scale w0 sig P(sig),
+    divided by K_hs; arrays highest power first, all of length order + 3.
+    """
+    w0, q = rad.omega0, rad.den
+    base = np.polymul([m_total * w0**2, b_lin * w0, k_hs], q)
+    c0 = np.polyadd(base, rad.k_scale * w0 * np.polymul([1.0, 0.0], rad.num))
+    ck = -np.asarray(q, float)
+    cb = -w0 * np.polymul([1.0, 0.0], q)
+    size = len(q) + 2
+    pad = lambda c: np.concatenate([np.zeros(size - len(c)), c]) / k_hs  # noqa: E731
+    return pad(c0), pad(ck), pad(cb)
+
+
+# --- numba kernels -----------------------------------------------------------------------
+
+
+@njit(cache=True)
+def _hydrostatic(z, k_hs, tab_z0, tab_dz, tab_f):
+    if tab_f.size == 0:
+        return -k_hs * z
+    x = (z - tab_z0) / tab_dz
+    n = tab_f.size
+    if x <= 0.0:
+        return tab_f[0]
+    if x >= n - 1:
+        return tab_f[n - 1]
+    i = int(x)
+    f = x - i
+    return tab_f[i] * (1.0 - f) + tab_f[i + 1] * f
+
+
+@njit(cache=True)
+def _accel(z, v, f_ext, f_rad, m_inv, k_hs, tab_z0, tab_dz, tab_f, k_pto, b_pto, f_max, c_drag, b_lin):
+    f_pto = min(max(k_pto * z + b_pto * v, -f_max), f_max)
+    f_hs = _hydrostatic(z, k_hs, tab_z0, tab_dz, tab_f)
+    f_visc = -c_drag * abs(v) * v - b_lin * v
+    return (f_ext + f_pto + f_rad + f_hs + f_visc) * m_inv, f_pto, f_hs, f_visc
+
+
+@njit(cache=True)
+def _record(out, n, z, v, a, f_pto, f_rad, f_hs, f_visc):
+    out[n, 0] = z
+    out[n, 1] = v
+    out[n, 2] = a
+    out[n, 3] = f_pto
+    out[n, 4] = f_rad
+    out[n, 5] = f_hs
+    out[n, 6] = f_visc
+
+
+@njit(cache=True)
+def _run_state_space(n_steps, dt, z0, v0, f_half, ar, br, cr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+                     k_pto, b_pto, f_max, c_drag, b_lin, z_limit, out):
+    """RK4 over (z, v, xi); forcing sampled at half steps; returns the steps completed."""
+    nr = br.size
+    nx = nr + 2
+    x = np.zeros(nx)
+    x[0], x[1] = z0, v0
+    ks = np.zeros((4, nx))
+    xs = np.zeros(nx)
+    cs = (0.0, 0.5, 0.5, 1.0)
+    offs = (0, 1, 1, 2)
+    a, fp, fh, fv = _accel(z0, v0, f_half[0], 0.0, m_inv, k_hs, tab_z0, tab_dz, tab_f, k_pto, b_pto, f_max, c_drag, b_lin)
+    _record(out, 0, z0, v0, a, fp, 0.0, fh, fv)
+    for n in range(n_steps):
+        for st in range(4):
+            for j in range(nx):
+                xs[j] = x[j] + (cs[st] * dt * ks[st - 1, j] if st > 0 else 0.0)
+            fr = 0.0
+            for j in range(nr):
+                fr -= cr[j] * xs[2 + j]
+            a, fp, fh, fv = _accel(xs[0], xs[1], f_half[2 * n + offs[st]], fr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+                                   k_pto, b_pto, f_max, c_drag, b_lin)
+            ks[st, 0] = xs[1]
+            ks[st, 1] = a
+            for i in range(nr):
+                acc = br[i] * xs[1]
+                for j in range(nr):
+                    acc += ar[i, j] * xs[2 + j]
+                ks[st, 2 + i] = acc
+        for j in range(nx):
+            x[j] += dt / 6.0 * (ks[0, j] + 2.0 * ks[1, j] + 2.0 * ks[2, j] + ks[3, j])
+        fr = 0.0
+        for j in range(nr):
+            fr -= cr[j] * x[2 + j]
+        a, fp, fh, fv = _accel(x[0], x[1], f_half[2 * n + 2], fr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+                               k_pto, b_pto, f_max, c_drag, b_lin)
+        _record(out, n + 1, x[0], x[1], a, fp, fr, fh, fv)
+        if not (abs(x[0]) < z_limit and abs(x[1]) < 1e6):
+            return n + 1
+    return n_steps
+
+
+@njit(cache=True)
+def _memory(vh, n, half, v_stage, k_half, dt, n_mem):
+    """-int_0^t K(t - tau) v(tau) dtau at t = t_n + half*dt/2 (trapezoid; v history at steps,
+    the stage velocity at the upper end), truncated to the last n_mem steps."""
+    m0 = max(0, n - n_mem)
+    acc = 0.0
+    if half == 1:
+        for m in range(m0, n + 1 if n > m0 else m0):
+            wgt = 0.5 * dt if (m == m0 or m == n) else dt
+            acc += wgt * k_half[2 * (n - m) + 1] * vh[m]
+        acc += 0.25 * dt * (k_half[1] * vh[n] + k_half[0] * v_stage)
+        return -acc
+    top = n + half // 2  # t = t_top
+    for m in range(m0, top + 1 if top > m0 else m0):
+        vm = v_stage if m == top else vh[m]
+        wgt = 0.5 * dt if (m == m0 or m == top) else dt
+        acc += wgt * k_half[2 * (top - m)] * vm
+    return -acc
+
+
+@njit(cache=True)
+def _run_convolution(n_steps, dt, z0, v0, f_half, k_half, n_mem, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+                     k_pto, b_pto, f_max, c_drag, b_lin, z_limit, out):
+    """RK4 over (z, v) with the radiation memory integral evaluated directly."""
+    vh = np.zeros(n_steps + 1)
+    vh[0] = v0
+    z, v = z0, v0
+    cs = (0.0, 0.5, 0.5, 1.0)
+    halves = (0, 1, 1, 2)
+    a, fp, fh, fv = _accel(z0, v0, f_half[0], 0.0, m_inv, k_hs, tab_z0, tab_dz, tab_f, k_pto, b_pto, f_max, c_drag, b_lin)
+    _record(out, 0, z0, v0, a, fp, 0.0, fh, fv)
+    kz = np.zeros(4)
+    kv = np.zeros(4)
+    for n in range(n_steps):
+        for st in range(4):
+            zs = z + (cs[st] * dt * kz[st - 1] if st > 0 else 0.0)
+            vs = v + (cs[st] * dt * kv[st - 1] if st > 0 else 0.0)
+            fr = _memory(vh, n, halves[st], vs, k_half, dt, n_mem)
+            a, fp, fh, fv = _accel(zs, vs, f_half[2 * n + halves[st]], fr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+                                   k_pto, b_pto, f_max, c_drag, b_lin)
+            kz[st] = vs
+            kv[st] = a
+        z += dt / 6.0 * (kz[0] + 2.0 * kz[1] + 2.0 * kz[2] + kz[3])
+        v += dt / 6.0 * (kv[0] + 2.0 * kv[1] + 2.0 * kv[2] + kv[3])
+        vh[n + 1] = v
+        fr = _memory(vh, n, 2, v, k_half, dt, n_mem)
+        a, fp, fh, fv = _accel(z, v, f_half[2 * n + 2], fr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+                               k_pto, b_pto, f_max, c_drag, b_lin)
+        _record(out, n + 1, z, v, a, fp, fr, fh, fv)
+        if not (abs(z) < z_limit and abs(v) < 1e6):
+            return n + 1
+    return n_steps
+
+
+@njit(cache=True, parallel=True)
+def _sum_of_cosines(n_t, h, omega, amp_re, amp_im):
+    """Re sum_n amp_n exp(i omega_n t_j), t_j = j*h: per-block phasor rotation (2 flops/term)."""
+    out = np.zeros(n_t)
+    n_blocks = 64
+    size = (n_t + n_blocks - 1) // n_blocks
+    for blk in prange(n_blocks):
+        j0 = blk * size
+        j1 = min(n_t, j0 + size)
+        for c in range(omega.size):
+            t0 = j0 * h
+            pr = amp_re[c] * math.cos(omega[c] * t0) - amp_im[c] * math.sin(omega[c] * t0)
+            pi_ = amp_re[c] * math.sin(omega[c] * t0) + amp_im[c] * math.cos(omega[c] * t0)
+            rr, ri = math.cos(omega[c] * h), math.sin(omega[c] * h)
+            for j in range(j0, j1):
+                out[j] += pr
+                pr, pi_ = pr * rr - pi_ * ri, pr * ri + pi_ * rr
+    return out
+
+
+# --- the solver --------------------------------------------------------------------------
+
+
+@dataclass
+class TimeSeries:
+    """Cummins run output at every step [SI]. Forces act on the float in +z:
+    f_exc wave excitation, f_ext prescribed (open-loop) force, f_pto PTO, f_rad radiation
+    memory force (the A_inf part is in the inertia), f_hs hydrostatic, f_visc viscous."""
+
+    t: np.ndarray
+    z: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    f_exc: np.ndarray
+    f_ext: np.ndarray
+    f_pto: np.ndarray
+    f_rad: np.ndarray
+    f_hs: np.ndarray
+    f_visc: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    _FIELDS = ("t", "z", "v", "a", "f_exc", "f_ext", "f_pto", "f_rad", "f_hs", "f_visc")
+
+    def mean_power(self, t_start: float = 0.0) -> float:
+        """Mean absorbed power [W], -<F_pto v> over t >= t_start."""
+        m = self.t >= t_start
+        return float(-np.mean(self.f_pto[m] * self.v[m]))
+
+    def save(self, path):
+        import json
+
+        import h5py
+
+        with h5py.File(path, "w") as f:
+            for name in self._FIELDS:
+                f.create_dataset(name, data=getattr(self, name))
+            f.attrs["format"] = "wectool-timeseries"
+            f.attrs["units"] = "t [s], z [m], v [m/s], a [m/s^2], forces [N]"
+            f.attrs["meta"] = json.dumps(self.meta, default=str)
+        return path
+
+
+class Cummins:
+    """Cummins heave solver for ``device`` with ``hydro`` coefficients.
+
+    pto: a closed-loop PIController (F = k z + b v, optionally saturated) or None;
+    drag_cd, drag_area [m^2] (default waterplane area), b_f [N s/m]: viscous terms, or a
+    ``correction`` object (see wectool.model) whose b_f must be a constant here;
+    nonlinear_hydrostatics: rho g V(z) - M g from the hull instead of -K_hs z;
+    radiation: "state_space" (fitted, fast) or "convolution" (direct, for checking);
+    fit_tol: the state-space fit error bound; memory: convolution memory [s].
+    """
+
+    def __init__(self, device, hydro, pto=None, drag_cd: float = 0.0, drag_area: float | None = None,
+                 b_f: float = 0.0, correction=None, nonlinear_hydrostatics: bool = False,
+                 radiation: str = "state_space", fit_tol: float = 0.01, memory: float = 30.0,
+                 z_limit: float = 10.0):
+        if radiation not in ("state_space", "convolution"):
+            raise SceneError("radiation", f"{radiation!r}; allowed 'state_space' or 'convolution'")
+        if pto is not None and not getattr(pto, "closed_loop", False):
+            raise SceneError("pto", "Cummins pto must be a closed-loop law (PIController); "
+                             "pass prescribed forces as run(forcing=...)")
+        corr = correction if correction is not None else Correction(b_f, drag_cd, drag_area)
+        if callable(corr.b_f):
+            raise SceneError("correction.b_f", "the time-domain model needs a constant b_f [N s/m]")
+        self.device, self.hydro, self.pto = device, hydro, pto
+        self.coeffs = HeaveCoefficients(hydro)
+        area = getattr(corr, "area", None)
+        area = device.hydrostatics().waterplane_area if area is None else float(area)
+        self.c_drag = 0.5 * device.rho * float(corr.cd or 0.0) * area
+        self.b_lin = float(corr.b_f or 0.0)
+        self.radiation_mode = radiation
+        self.rad = fit_radiation(hydro, tol=fit_tol)
+        self.a_inf = self.rad.a_inf
+        self.memory = check_range("memory", memory, 0.0, low_open=True)
+        self.z_limit = z_limit
+        if nonlinear_hydrostatics:
+            reach = max(device.hull.z_top, device.hull.draft) + 0.02
+            zt, ft = device.restoring_table(reach, n=2001)
+            self._table = (float(zt[0]), float(zt[1] - zt[0]), np.ascontiguousarray(ft, float))
+        else:
+            self._table = (0.0, 1.0, np.zeros(0))
+        self.nonlinear_hydrostatics = nonlinear_hydrostatics
+
+    def excitation(self, wave, t, ramp_time: float = 0.0):
+        """Wave excitation force [N] on the float at times t (uniform grid from 0)."""
+        if isinstance(wave, RegularWave):
+            w = np.array([wave.omega])
+            f = self.coeffs.excitation(w) * wave.amplitude
+        elif isinstance(wave, IrregularWave):
+            w, a = wave.omega, wave.amplitudes
+            keep = (w >= self.coeffs.band[0]) & (w <= self.coeffs.band[1])
+            w, f = w[keep], self.coeffs.excitation(w[keep]) * a[keep]
+        else:
+            raise SceneError("waves", f"unsupported wave object {type(wave).__name__}")
+        h = t[1] - t[0] if len(t) > 1 else 1.0
+        out = _sum_of_cosines(len(t), float(h), np.ascontiguousarray(w), np.ascontiguousarray(f.real),
+                              np.ascontiguousarray(f.imag))
+        return out * _ramp(t, ramp_time)
+
+    def _forcing(self, forcing, t, ramp_time):
+        """(wave excitation, prescribed force) on the time grid t."""
+        items = forcing if isinstance(forcing, (list, tuple)) else ([] if forcing is None else [forcing])
+        f_exc, f_ext = np.zeros(len(t)), np.zeros(len(t))
+        for item in items:
+            if isinstance(item, (RegularWave, IrregularWave)):
+                f_exc += self.excitation(item, t, ramp_time)
+            elif hasattr(item, "force") and not getattr(item, "closed_loop", False):
+                f_ext += np.asarray(item.force(t), float)
+            else:
+                raise SceneError("forcing", f"{type(item).__name__} is neither a wave nor a prescribed force")
+        return f_exc, f_ext
+
+    def run(self, duration: float, dt: float, forcing=None, z0: float = 0.0, v0: float = 0.0,
+            ramp_time: float = 0.0) -> TimeSeries:
+        """Integrate over [0, duration] with step dt [s]; forcing: a wave, a prescribed force
+        (MonochromaticForce, MultisineForce, TabulatedForce) or a list of them.
+
+        Raises InstabilityError when the response diverges (|z| > z_limit or non-finite).
+        """
+        check_range("run.duration", duration, 0.0, low_open=True)
+        check_range("run.dt", dt, 0.0, duration, low_open=True)
+        fastest = float(np.max(np.abs(np.linalg.eigvals(self.rad.Ar))))
+        if dt * fastest > 2.5:
+            raise SceneError("run.dt", f"{dt:g} s is too large for the radiation model (fastest pole "
+                             f"{fastest:.3g} rad/s); use dt <= {2.5 / fastest:.3g} s")
+        n = int(round(duration / dt))
+        t_half = np.arange(2 * n + 1) * (0.5 * dt)
+        f_exc_h, f_ext_h = self._forcing(forcing, t_half, ramp_time)
+        f_half = np.ascontiguousarray(f_exc_h + f_ext_h)
+        out = np.full((n + 1, 7), np.nan)
+        k, b = (self.pto.k_pto, self.pto.b_pto) if self.pto is not None else (0.0, 0.0)
+        fmax = self.pto.max_force if self.pto is not None and self.pto.max_force is not None else np.inf
+        m_inv = 1.0 / (self.device.mass + self.a_inf)
+        common = (m_inv, self.coeffs.stiffness, *self._table, float(k), float(b), float(fmax),
+                  self.c_drag, self.b_lin, float(self.z_limit), out)
+        if self.radiation_mode == "state_space":
+            done = _run_state_space(n, dt, z0, v0, f_half, self.rad.Ar, self.rad.Br, self.rad.Cr, *common)
+        else:
+            a, bb, _, _ = self.hydro.heave()
+            k_half = radiation_irf(self.hydro.omega, bb, t_half[: min(len(t_half), int(2 * self.memory / dt) + 3)])
+            k_half = np.concatenate([k_half, np.zeros(len(t_half) - len(k_half))])
+            done = _run_convolution(n, dt, z0, v0, f_half, k_half, int(self.memory / dt), *common)
+        t = t_half[::2]
+        if done < n:
+            closed = self.pto is not None
+            raise InstabilityError(
+                "divergent closed loop" if closed else "divergent response",
+                f"|z| exceeded {self.z_limit:g} m at t = {t[done]:.3f} s",
+                "check the PI gains with FrequencyModel.is_stable (poles of the loop)" if closed
+                else "reduce the forcing or the time step")
+        meta = {"dt": dt, "radiation": self.radiation_mode, "order": self.rad.order, "fit_error": self.rad.error,
+                "a_inf": self.a_inf, "nonlinear_hydrostatics": self.nonlinear_hydrostatics,
+                "pto": None if self.pto is None else self.pto.describe()}
+        return TimeSeries(t, *out[:, :3].T, f_exc_h[::2], f_ext_h[::2], *out[:, 3:].T, meta=meta)
