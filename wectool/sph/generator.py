@@ -1,0 +1,241 @@
+"""Particle generation: fluid fills and boundary layers for boxes, cylinders and meshes.
+
+All particles sit on one global lattice ``origin + (i + 1/2)*dp``, so a wall whose
+interface lies on a lattice plane has its fluid at dp/2 inside and its boundary layers at
+dp/2, 3dp/2, ... outside: the mDBC interface is the geometric wall. Boundary layers are
+as thick as the kernel support (ceil(2h/dp) layers: no fluid particle can see past
+them). Each boundary particle gets the vector to its mDBC ghost node, the mirror image
+across the nearest interface point: ghost = 2*closest(x) - x (edges and corners are
+mirrored through the edge or corner point).
+
+Shapes give ``sdf(points)`` (signed distance to the surface, > 0 outside the shape) and
+``closest(points)``, both on (m, 3) arrays. A shape used as a tank is solid *outside*.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SceneError
+from .particles import Particles
+
+
+@dataclass
+class Box:
+    """Axis-aligned box [lo, hi] [m]; lo_y == hi_y makes it a 2D (x-z) rectangle."""
+
+    lo: tuple
+    hi: tuple
+
+    def closest(self, x):
+        return np.clip(x, self.lo, self.hi)
+
+    def sdf(self, x):
+        lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
+        d = np.maximum(lo - x, x - hi)  # > 0 outside along an axis
+        if lo[1] == hi[1]:
+            d[:, 1] = -np.inf
+        outside = np.linalg.norm(np.maximum(d, 0.0), axis=1)
+        return np.where(np.all(d <= 0, axis=1), d.max(axis=1), outside)
+
+    def closest_surface(self, x):
+        """Closest point on the surface, for points inside or outside."""
+        c = self.closest(x)
+        inside = np.all(c == x, axis=1)
+        if np.any(inside):
+            xi = x[inside]
+            lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
+            d = np.concatenate([xi - lo, hi - xi], axis=1)
+            k = np.argmin(d, axis=1)
+            ci = xi.copy()
+            rows = np.arange(len(xi))
+            ci[rows, k % 3] = np.where(k < 3, lo[k % 3], hi[k % 3])
+            c[inside] = ci
+        return c
+
+
+@dataclass
+class Cylinder:
+    """Cylinder of ``radius`` around the vertical line through ``center`` (x, y), z0 <= z <= z1."""
+
+    center: tuple
+    radius: float
+    z0: float
+    z1: float
+
+    def sdf(self, x):
+        rad = np.hypot(x[:, 0] - self.center[0], x[:, 1] - self.center[1]) - self.radius
+        ax = np.maximum(self.z0 - x[:, 2], x[:, 2] - self.z1)
+        d = np.stack([rad, ax], axis=1)
+        return np.where(np.all(d <= 0, axis=1), d.max(axis=1),
+                        np.linalg.norm(np.maximum(d, 0.0), axis=1))
+
+    def closest_surface(self, x):
+        cx, cy = self.center
+        dx, dy = x[:, 0] - cx, x[:, 1] - cy
+        r = np.hypot(dx, dy)
+        scale = np.where(r > 0, 1.0 / np.maximum(r, 1e-300), 0.0)
+        rc = np.minimum(r, self.radius)
+        zc = np.clip(x[:, 2], self.z0, self.z1)
+        inside = (r <= self.radius) & (x[:, 2] >= self.z0) & (x[:, 2] <= self.z1)
+        # inside: nearest of side wall, bottom or top
+        d_side, d_bot, d_top = self.radius - r, x[:, 2] - self.z0, self.z1 - x[:, 2]
+        to_side = inside & (d_side <= np.minimum(d_bot, d_top))
+        rc = np.where(to_side, self.radius, rc)
+        zc = np.where(inside & ~to_side, np.where(d_bot < d_top, self.z0, self.z1), zc)
+        return np.stack([cx + dx * scale * rc, cy + dy * scale * rc, zc], axis=1)
+
+
+@dataclass
+class Mesh:
+    """Closed triangle mesh (a trimesh.Trimesh or a file path readable by trimesh)."""
+
+    mesh: object
+
+    def __post_init__(self):
+        import trimesh
+
+        if not isinstance(self.mesh, trimesh.Trimesh):
+            self.mesh = trimesh.load(self.mesh, force="mesh")
+        if not self.mesh.is_watertight:
+            from ..errors import MeshError
+
+            raise MeshError("mesh", "the mesh is not closed (watertight); cannot tell inside")
+
+    def sdf(self, x):
+        import trimesh
+
+        return -trimesh.proximity.signed_distance(self.mesh, x)  # trimesh: > 0 inside
+
+    def closest_surface(self, x):
+        import trimesh
+
+        return trimesh.proximity.closest_point(self.mesh, x)[0]
+
+
+def lattice(lo, hi, dp: float, dim: int, origin=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Lattice points origin + (i + 1/2)*dp inside [lo, hi], as (m, 3); y = 0 in 2D."""
+    axes = []
+    for a in range(3):
+        if dim == 2 and a == 1:
+            axes.append(np.zeros(1))
+            continue
+        i0 = math.ceil((lo[a] - origin[a]) / dp - 0.5 - 1e-9)
+        i1 = math.floor((hi[a] - origin[a]) / dp - 0.5 + 1e-9)
+        axes.append(origin[a] + (np.arange(i0, i1 + 1) + 0.5) * dp)
+    g = np.meshgrid(*axes, indexing="ij")
+    return np.stack([c.ravel() for c in g], axis=1)
+
+
+def _bbox(shape):
+    if isinstance(shape, Box):
+        return np.asarray(shape.lo, float), np.asarray(shape.hi, float)
+    if isinstance(shape, Cylinder):
+        c, r = shape.center, shape.radius
+        return np.array([c[0] - r, c[1] - r, shape.z0]), np.array([c[0] + r, c[1] + r, shape.z1])
+    b = shape.mesh.bounds
+    return b[0].astype(float), b[1].astype(float)
+
+
+def fluid_fill(shape, dp: float, dim: int, exclude=(), clearance=None) -> np.ndarray:
+    """Lattice points inside ``shape`` and at least ``clearance`` (default dp/2) outside
+    every shape in ``exclude`` (solids standing in the fluid). Returns (m, 3)."""
+    lo, hi = _bbox(shape)
+    x = lattice(lo, hi, dp, dim)
+    x = x[shape.sdf(x) < 0]
+    gap = 0.5 * dp - 1e-9 * dp if clearance is None else clearance
+    for s in exclude:
+        x = x[s.sdf(x) >= gap]
+    return x
+
+
+def solid_layers(shape, dp: float, dim: int, thickness: float, inside=True):
+    """Boundary particles within ``thickness`` of the surface, on the solid side
+    (inside the shape, or outside it for a tank). Returns (points, ghost vectors)."""
+    lo, hi = _bbox(shape)
+    if not inside:
+        lo, hi = lo - thickness, hi + thickness
+    x = lattice(lo, hi, dp, dim)
+    d = shape.sdf(x)
+    keep = (d < 0) & (d > -thickness) if inside else (d > 0) & (d < thickness)
+    x = x[keep]
+    ghost = 2.0 * shape.closest_surface(x) - 2.0 * x
+    if dim == 2:
+        ghost[:, 1] = 0.0
+    return x, ghost
+
+
+def tank(lo, hi, dp: float, dim: int, thickness: float):
+    """Walls and floor of an open-top box tank with interior [lo, hi] (walls end at hi_z)."""
+    box = Box(tuple(lo), tuple(hi))
+    x, ghost = solid_layers(box, dp, dim, thickness, inside=False)
+    keep = x[:, 2] < hi[2]
+    return x[keep], ghost[keep]
+
+
+def layers_for(h: float, dp: float) -> float:
+    """Boundary thickness [m] covering the kernel support 2h, in whole layers of dp."""
+    return math.ceil(2.0 * h / dp - 1e-9) * dp
+
+
+@dataclass
+class Case:
+    """Collects fluid blocks and named boundary groups into one particle set."""
+
+    dim: int
+    dp: float
+    fluid: list = field(default_factory=list)  # (points, velocities, surface z or None)
+    groups: dict = field(default_factory=dict)  # name -> (points, ghost vectors)
+
+    def add_fluid(self, points, velocity=None, surface=None) -> None:
+        """Fluid particles; ``surface`` [m]: free-surface height for hydrostatic density."""
+        points = np.asarray(points, float)
+        vel = np.zeros_like(points) if velocity is None else np.broadcast_to(velocity, points.shape)
+        self.fluid.append((points, np.array(vel, float), surface))
+
+    def add_boundary(self, name: str, points, ghost) -> int:
+        """A named boundary group; returns its group id (>= 1)."""
+        if name in self.groups:
+            raise SceneError("boundary", f"group {name!r} defined twice")
+        self.groups[name] = (np.asarray(points, float), np.asarray(ghost, float))
+        return len(self.groups)
+
+    @property
+    def group_ids(self) -> dict:
+        return {name: k + 1 for k, name in enumerate(self.groups)}
+
+    def fluid_height(self) -> float:
+        z = np.concatenate([f[0][:, 2] for f in self.fluid])
+        return float(z.max() - z.min() + self.dp)
+
+    def particles(self, rho0: float, c0: float, gravity: float) -> Particles:
+        """The particle set: boundary first, fluid at hydrostatic density where asked."""
+        if not self.fluid:
+            raise SceneError("fluid", "the case has no fluid particles")
+        bx = [g[0] for g in self.groups.values()]
+        bg = [g[1] for g in self.groups.values()]
+        bid = [np.full(len(g[0]), k + 1, np.int32) for k, g in enumerate(self.groups.values())]
+        fx = [f[0] for f in self.fluid]
+        rho_f = []
+        for pts, _, surf in self.fluid:
+            if surf is None:
+                rho_f.append(np.full(len(pts), rho0))
+            else:  # Tait inverted for p = rho0*g*(surface - z)
+                p = rho0 * gravity * np.maximum(surf - pts[:, 2], 0.0)
+                rho_f.append(rho0 * (1.0 + 7.0 * p / (rho0 * c0 * c0)) ** (1.0 / 7.0))
+        pos = np.concatenate(bx + fx).T.copy()
+        n, nb = pos.shape[1], sum(len(x) for x in bx)
+        vel = np.zeros((3, n))
+        vel[:, nb:] = np.concatenate([f[1] for f in self.fluid]).T
+        ghost = np.zeros((3, n))
+        if nb:
+            ghost[:, :nb] = np.concatenate(bg).T
+        rho = np.concatenate([np.full(nb, rho0)] + rho_f)
+        group = np.concatenate(bid + [np.zeros(n - nb, np.int32)]).astype(np.int32)
+        if self.dim == 2:
+            pos[1], vel[1], ghost[1] = 0.0, 0.0, 0.0
+        return Particles(pos, vel, rho, group, ghost, pos.copy(), np.arange(n), nb,
+                         rho0 * self.dp**self.dim)

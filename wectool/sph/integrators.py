@@ -1,0 +1,93 @@
+"""Time integration (DualSPHysics schemes) and the variable time step.
+
+Symplectic (2 force evaluations per step, second order):
+  predictor  rho^{n+1/2} = rho^n + dt/2*D^n,  v^{n+1/2} = v^n + dt/2*a^n,
+             x^{n+1/2} = x^n + dt/2*v^n
+  corrector  v^{n+1} = v^n + dt*a^{n+1/2},  x^{n+1} = x^n + dt/2*(v^{n+1} + v^n),
+             rho^{n+1} = rho^n*(2 - eps)/(2 + eps),  eps = -D^{n+1/2}/rho^{n+1/2}*dt
+Verlet (1 evaluation per step): v^{n+1} = v^{n-1} + 2dt*a^n, rho likewise,
+  x^{n+1} = x^n + dt*v^n + dt^2/2*a^n; every ``verlet_every`` steps a forward-Euler step
+  v^{n+1} = v^n + dt*a^n re-couples the two leapfrog sequences.
+Only fluid particles move here; boundary particles follow their prescribed motion (hooks)
+and, with DBC, integrate their density (kept >= rho0).
+
+Time step: dt = cfl*min(min_a sqrt(h/|f_a|), h/(c0 + max_ab |mu_ab|)).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .particles import Particles
+
+
+def cfl_dt(ace_fluid: np.ndarray, viscmax: np.ndarray, h: float, c0: float, cfl: float) -> float:
+    """CFL time step [s] from the force and the sound-speed + viscous conditions."""
+    fmax = math.sqrt(float(np.max(np.einsum("ij,ij->j", ace_fluid, ace_fluid), initial=0.0)))
+    dt_f = math.sqrt(h / fmax) if fmax > 0 else math.inf
+    dt_cv = h / (c0 + float(np.max(viscmax, initial=0.0)))
+    return cfl * min(dt_f, dt_cv)
+
+
+def _clamp_boundary(p: Particles, rho0: float) -> None:
+    np.maximum(p.rho[: p.nb], rho0, out=p.rho[: p.nb])
+
+
+class Symplectic:
+    evaluations = 2
+
+    def __init__(self, n: int):
+        self.pos0 = np.empty((3, n))
+        self.vel0 = np.empty((3, n))
+        self.rho0 = np.empty(n)
+
+    def permute(self, perm) -> None:
+        """Nothing carries over between steps."""
+
+    def predict(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
+        f = p.fluid
+        self.pos0[:], self.vel0[:], self.rho0[:] = p.pos, p.vel, p.rho
+        p.rho += 0.5 * dt * drho
+        p.vel[:, f] += 0.5 * dt * ace[:, f]
+        p.pos[:, f] += 0.5 * dt * self.vel0[:, f]
+        _clamp_boundary(p, rho0)
+
+    def correct(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
+        f = p.fluid
+        eps = -drho / p.rho * dt
+        p.rho[:] = self.rho0 * (2.0 - eps) / (2.0 + eps)
+        p.vel[:, f] = self.vel0[:, f] + dt * ace[:, f]
+        p.pos[:, f] = self.pos0[:, f] + 0.5 * dt * (p.vel[:, f] + self.vel0[:, f])
+        _clamp_boundary(p, rho0)
+
+
+class Verlet:
+    evaluations = 1
+
+    def __init__(self, n: int, every: int):
+        self.every = every
+        self.count = 0
+        self.vel_old = None  # v^{n-1}, rho^{n-1}; None until the first step
+        self.rho_old = None
+
+    def permute(self, perm) -> None:
+        if self.vel_old is not None:
+            self.vel_old = np.ascontiguousarray(self.vel_old[:, perm])
+            self.rho_old = self.rho_old[perm]
+
+    def step(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
+        f = p.fluid
+        self.count += 1
+        euler = self.vel_old is None or self.count % self.every == 0
+        vel_base = p.vel if euler else self.vel_old
+        rho_base = p.rho if euler else self.rho_old
+        k = dt if euler else 2.0 * dt
+        vel_new = vel_base[:, f] + k * ace[:, f]
+        rho_new = rho_base + k * drho
+        self.vel_old, self.rho_old = p.vel.copy(), p.rho.copy()
+        p.pos[:, f] += dt * p.vel[:, f] + 0.5 * dt * dt * ace[:, f]
+        p.vel[:, f] = vel_new
+        p.rho[:] = rho_new
+        _clamp_boundary(p, rho0)

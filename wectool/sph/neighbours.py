@@ -1,0 +1,211 @@
+"""Cell-linked-list neighbour search.
+
+The domain is cut into cubic cells of edge 2h/reach (reach = 2: cells of size h). Every
+step the particles are counting-sorted by the key ``block*ncells + cell`` (block 0 =
+boundary, 1 = fluid), so the particles of a cell, and of a whole x-row of cells, are one
+contiguous index range ``start[key] .. start[key_end]``. A pair loop therefore visits
+(2*reach + 1)^2 contiguous x-strips (3D; 2*reach + 1 in 2D) instead of (2*reach + 1)^3
+cells, allocates nothing per pair, and a boundary target can skip the boundary block.
+
+The sorted "neighbour view" (``NeighbourList``) also holds halo particles: periodic images
+and symmetry-plane mirrors of the real particles near those planes. Each view entry k is
+an affine image of a real particle: ``pos = flip*pos[src] + shift``, ``vel = flip*vel[src]``
+(flip = -1 on a mirrored axis). The view is rebuilt once per time step and refilled from
+the state at every force evaluation, so the symplectic predictor and corrector share one
+cell list; particles move ~0.01h per half step, and the Wendland kernel's fifth-order
+zero at 2h makes pairs that cross the searched range meanwhile negligible.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from .particles import Particles
+
+
+@dataclass
+class CellGrid:
+    """Axis-aligned box [lo, lo + shape*size] cut into cells of edge ``size`` [m]."""
+
+    lo: np.ndarray  # (3,)
+    size: float
+    shape: tuple  # (ncx, ncy, ncz); ncy = 1 in 2D
+    reach: int  # neighbour cells searched on each side
+
+    @classmethod
+    def around(cls, lo, hi, h: float, reach: int, dim: int) -> "CellGrid":
+        size = 2.0 * h / reach
+        lo = np.array(lo, dtype=float)
+        hi = np.array(hi, dtype=float)
+        n = [max(1, math.ceil((hi[a] - lo[a]) / size)) for a in range(3)]
+        if dim == 2:
+            lo[1], n[1] = -0.5 * size, 1
+        return cls(lo, size, tuple(n), reach)
+
+    @property
+    def ncells(self) -> int:
+        return self.shape[0] * self.shape[1] * self.shape[2]
+
+    @property
+    def hi(self) -> np.ndarray:
+        return self.lo + self.size * np.array(self.shape)
+
+    def args(self):
+        """The grid as the flat arguments the kernels take."""
+        return (self.lo, 1.0 / self.size, self.shape[0], self.shape[1], self.shape[2], self.reach)
+
+
+@dataclass
+class Periodic:
+    """Periodic boundary on ``axis`` (0, 1, 2) between ``lo`` and ``hi`` [m]."""
+
+    axis: int
+    lo: float
+    hi: float
+
+
+@dataclass
+class Symmetry:
+    """Symmetry plane ``x[axis] = position``; the simulated half is on ``side`` (+1/-1)."""
+
+    axis: int
+    position: float
+    side: int = 1
+
+
+@dataclass
+class NeighbourList:
+    """Sorted neighbour view of the particles (real + halo) and its cell start array."""
+
+    grid: CellGrid
+    src: np.ndarray  # (m,) index of the real particle behind each entry
+    flip: np.ndarray  # (3, m) +1/-1
+    shift: np.ndarray  # (3, m) [m]
+    start: np.ndarray  # (2*ncells + 1,) first entry of each (block, cell) key
+    pos: np.ndarray  # (3, m) filled by gather_kinematics
+    vel: np.ndarray  # (3, m)
+    rho: np.ndarray  # (m,) filled by physics.gather_density
+    p: np.ndarray  # (m,)
+
+    @property
+    def nb(self) -> int:
+        """Number of boundary entries (they come first)."""
+        return int(self.start[self.grid.ncells])
+
+    def refresh(self, particles: Particles) -> None:
+        """Copy the current positions and velocities into the view."""
+        gather_kinematics(self.src, self.flip, self.shift, particles.pos, particles.vel,
+                          self.pos, self.vel)
+
+
+@njit(cache=True, parallel=True)
+def cell_keys(pos, nb, lo, inv, ncx, ncy, ncz, keys):
+    """keys[i] = block*ncells + cell of particle i; returns how many lie outside the grid."""
+    nc = ncx * ncy * ncz
+    nout = 0
+    for i in prange(pos.shape[1]):
+        ix = int(math.floor((pos[0, i] - lo[0]) * inv))
+        iy = int(math.floor((pos[1, i] - lo[1]) * inv))
+        iz = int(math.floor((pos[2, i] - lo[2]) * inv))
+        if ix < 0 or ix >= ncx or iy < 0 or iy >= ncy or iz < 0 or iz >= ncz:
+            nout += 1
+            ix = min(max(ix, 0), ncx - 1)
+            iy = min(max(iy, 0), ncy - 1)
+            iz = min(max(iz, 0), ncz - 1)
+        keys[i] = (0 if i < nb else nc) + ix + ncx * (iy + ncy * iz)
+    return nout
+
+
+@njit(cache=True)
+def counting_sort(keys, nkeys):
+    """Stable counting sort: returns (perm, start) with keys[perm] sorted and
+    start[k] the first position of key k (start[nkeys] = len(keys))."""
+    start = np.zeros(nkeys + 1, np.int64)
+    for k in keys:
+        start[k + 1] += 1
+    for k in range(nkeys):
+        start[k + 1] += start[k]
+    fill = start[:-1].copy()
+    perm = np.empty(keys.shape[0], np.int64)
+    for i in range(keys.shape[0]):
+        k = keys[i]
+        perm[fill[k]] = i
+        fill[k] += 1
+    return perm, start
+
+
+@njit(cache=True, parallel=True)
+def gather_kinematics(src, flip, shift, pos, vel, npos, nvel):
+    for k in prange(src.shape[0]):
+        i = src[k]
+        for d in range(3):
+            npos[d, k] = flip[d, k] * pos[d, i] + shift[d, k]
+            nvel[d, k] = flip[d, k] * vel[d, i]
+
+
+@njit(cache=True, inline="always")
+def cell_of(x, y, z, lo, inv, ncx, ncy, ncz):
+    """Integer cell coordinates of a point, clipped to the grid."""
+    ix = min(max(int(math.floor((x - lo[0]) * inv)), 0), ncx - 1)
+    iy = min(max(int(math.floor((y - lo[1]) * inv)), 0), ncy - 1)
+    iz = min(max(int(math.floor((z - lo[2]) * inv)), 0), ncz - 1)
+    return ix, iy, iz
+
+
+def sort_particles(particles: Particles, grid: CellGrid):
+    """Reorder the state by (block, cell); returns (particles outside the grid, perm),
+    new[i] = old[perm[i]]."""
+    keys = np.empty(particles.n, np.int64)
+    nout = cell_keys(particles.pos, particles.nb, *grid.args()[:-1], keys)
+    perm, _ = counting_sort(keys, 2 * grid.ncells)
+    particles.permute(perm)
+    return nout, perm
+
+
+def _halos(particles: Particles, h: float, periodic, symmetry):
+    """Affine images (src, flip, shift) of the real particles, halos included."""
+    n = particles.n
+    src = np.arange(n)
+    flip = np.ones((3, n))
+    shift = np.zeros((3, n))
+    reach = 2.0 * h
+    for pl in periodic:
+        a, length = pl.axis, pl.hi - pl.lo
+        x = flip[a] * particles.pos[a, src] + shift[a]
+        parts = [(src, flip, shift)]
+        for near, sign in ((x < pl.lo + reach, 1.0), (x >= pl.hi - reach, -1.0)):
+            s = shift[:, near].copy()
+            s[a] += sign * length
+            parts.append((src[near], flip[:, near], s))
+        src, flip, shift = (np.concatenate([p[i] for p in parts], axis=-1) for i in range(3))
+    for sp in symmetry:
+        a = sp.axis
+        x = flip[a] * particles.pos[a, src] + shift[a]
+        near = np.abs(x - sp.position) < reach
+        f, s = flip[:, near].copy(), shift[:, near].copy()
+        f[a], s[a] = -f[a], 2.0 * sp.position - s[a]
+        src = np.concatenate([src, src[near]])
+        flip = np.concatenate([flip, f], axis=1)
+        shift = np.concatenate([shift, s], axis=1)
+    return src, flip, shift
+
+
+def build(particles: Particles, grid: CellGrid, h: float, periodic=(), symmetry=()) -> NeighbourList:
+    """Sorted neighbour view (real particles and halos) of the current state."""
+    src, flip, shift = _halos(particles, h, periodic, symmetry)
+    m = src.shape[0]
+    pos, vel = np.empty((3, m)), np.empty((3, m))
+    gather_kinematics(src, flip, shift, particles.pos, particles.vel, pos, vel)
+    keys = np.empty(m, np.int64)
+    cell_keys(pos, 0, *grid.args()[:-1], keys)  # nb = 0: every key in block 1 ...
+    keys -= np.where(src < particles.nb, grid.ncells, 0)  # ... boundary entries to block 0
+    perm, start = counting_sort(keys, 2 * grid.ncells)
+    nl = NeighbourList(grid, src[perm], np.ascontiguousarray(flip[:, perm]),
+                       np.ascontiguousarray(shift[:, perm]), start, pos, vel,
+                       np.empty(m), np.empty(m))
+    nl.refresh(particles)
+    return nl

@@ -1,0 +1,162 @@
+"""Output: probes, force time series (HDF5, flushed as the run goes) and snapshots.
+
+Probes interpolate the fluid with the SPH kernel at a point: the kernel sum
+S = sum_j V_j W (1 inside the fluid, 0 far outside) and Shepard averages p = sum V p W / S,
+v = sum V v W / S. The elevation at (x, y) is the highest z where S crosses 0.5 along the
+vertical through the probe (the kernel-sum surface; a splash drop reaches S < 0.5 and
+is ignored), found on a dp/4 grid and refined linearly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numba import njit, prange
+
+from ..errors import SceneError
+from .kernels import wendland
+from .neighbours import cell_of
+from .physics import AD, H, MASS
+
+KINDS = {"pressure": 1, "velocity": 3, "elevation": 1}
+
+
+@dataclass
+class Probe:
+    """A named probe: kind "pressure" [Pa], "velocity" [m/s] or "elevation" [m] at point."""
+
+    name: str
+    kind: str
+    point: tuple
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise SceneError(f"probe {self.name}", f"kind {self.kind!r}; allowed {', '.join(KINDS)}")
+
+
+@njit(cache=True, parallel=True)
+def interpolate(points, npos, nvel, nrho, npres, start, lo, inv, ncx, ncy, ncz, reach, cst, out):
+    """out[k] = (kernel sum, p, u, v, w) at points[k] (Shepard averages of the fluid)."""
+    h, m, ad = cst[H], cst[MASS], cst[AD]
+    nc = ncx * ncy * ncz
+    for k in prange(points.shape[0]):
+        x, y, z = points[k, 0], points[k, 1], points[k, 2]
+        ix, iy, iz = cell_of(x, y, z, lo, inv, ncx, ncy, ncz)
+        acc = np.zeros(5)
+        for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
+            for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
+                row = ncx * (cy + ncy * cz)
+                for j in range(start[nc + row + max(ix - reach, 0)],
+                               start[nc + row + min(ix + reach, ncx - 1) + 1]):
+                    r2 = (npos[0, j] - x) ** 2 + (npos[1, j] - y) ** 2 + (npos[2, j] - z) ** 2
+                    if r2 >= 4.0 * h * h:
+                        continue
+                    w = wendland(np.sqrt(r2) / h, ad) * m / nrho[j]
+                    acc[0] += w
+                    acc[1] += w * npres[j]
+                    acc[2] += w * nvel[0, j]
+                    acc[3] += w * nvel[1, j]
+                    acc[4] += w * nvel[2, j]
+        out[k, 0] = acc[0]
+        for c in range(1, 5):
+            out[k, c] = acc[c] / acc[0] if acc[0] > 0 else 0.0
+
+
+def _kernel_sums(sim, points):
+    nl = sim.neighbours
+    out = np.empty((len(points), 5))
+    interpolate(np.ascontiguousarray(points, dtype=float), nl.pos, nl.vel, nl.rho, nl.p,
+                nl.start, *nl.grid.args(), sim.cst, out)
+    return out
+
+
+def surface_height(sum_w, z) -> float:
+    """Highest z (z ascending) where the kernel sum crosses 0.5; nan if never."""
+    above = sum_w >= 0.5
+    if not above.any():
+        return float("nan")
+    k = np.flatnonzero(above)[-1]
+    if k + 1 >= len(z):
+        return float(z[-1])
+    s0, s1 = sum_w[k], sum_w[k + 1]
+    return float(z[k] + (s0 - 0.5) / (s0 - s1) * (z[k + 1] - z[k]))
+
+
+def sample(sim, probes) -> dict:
+    """Current probe values {name: array}."""
+    values = {}
+    lo, hi = sim.grid.lo, sim.grid.hi
+    dz = 0.25 * sim.settings.dp
+    zcol = np.arange(lo[2] + 0.5 * dz, hi[2], dz)
+    for pr in probes:
+        pt = np.asarray(pr.point, float)
+        if pr.kind == "elevation":
+            col = np.column_stack([np.full_like(zcol, pt[0]), np.full_like(zcol, pt[1]), zcol])
+            values[pr.name] = np.array([surface_height(_kernel_sums(sim, col)[:, 0], zcol)])
+        else:
+            row = _kernel_sums(sim, pt[None, :])[0]
+            values[pr.name] = row[1:2].copy() if pr.kind == "pressure" else row[2:5].copy()
+    return values
+
+
+class SeriesWriter:
+    """Appends rows of named columns to an HDF5 file and flushes after each row, so a
+    killed run keeps what it wrote. Datasets: /time (n,), /<name> (n, width)."""
+
+    def __init__(self, path, widths: dict, attrs: dict | None = None):
+        import h5py
+
+        self.file = h5py.File(Path(path), "w")
+        self.file.create_dataset("time", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
+        for name, w in widths.items():
+            self.file.create_dataset(name, (0, w), maxshape=(None, w), dtype="f8",
+                                     chunks=(256, w))
+        for k, v in (attrs or {}).items():
+            self.file.attrs[k] = v
+        self.n = 0
+
+    def append(self, t: float, values: dict) -> None:
+        self.n += 1
+        self.file["time"].resize((self.n,))
+        self.file["time"][-1] = t
+        for name, v in values.items():
+            ds = self.file[name]
+            ds.resize((self.n, ds.shape[1]))
+            ds[-1] = v
+        self.file.flush()
+
+    def close(self) -> None:
+        self.file.close()
+
+
+def snapshot_fields(sim) -> dict:
+    """Per-particle fields in original particle order."""
+    p = sim.particles
+    order = np.argsort(p.ids)
+    return {"pos": p.pos[:, order].T, "vel": p.vel[:, order].T, "rho": p.rho[order],
+            "p": sim.pressure()[order], "group": p.group[order]}
+
+
+def write_snapshot_h5(path, sim) -> None:
+    """Append the particle state as group /snap_<k> (attribute t) to an HDF5 file."""
+    import h5py
+
+    with h5py.File(Path(path), "a") as f:
+        g = f.create_group(f"snap_{len(f):05d}")
+        g.attrs["t"] = sim.t
+        for name, v in snapshot_fields(sim).items():
+            g.create_dataset(name, data=v)
+
+
+def write_vtu(path, sim) -> None:
+    """Particle state as a VTK unstructured grid of vertices (ParaView)."""
+    import meshio
+
+    f = snapshot_fields(sim)
+    n = f["rho"].shape[0]
+    cells = [("vertex", np.arange(n).reshape(-1, 1))]
+    meshio.write(Path(path), meshio.Mesh(f["pos"], cells, point_data={
+        "velocity": f["vel"], "density": f["rho"], "pressure": f["p"],
+        "group": f["group"].astype(np.int32)}))

@@ -1,0 +1,66 @@
+"""Particle storage: flat structure-of-arrays, boundary particles first, then fluid.
+
+Layout. Vectors are stored as (3, n) float64 arrays so that each component is one
+contiguous array (``pos[0]`` is all x). 2D runs live in the x-z plane with y = 0, so one
+compiled kernel serves 2D and 3D. The first ``nb`` particles are boundary particles
+(group id >= 1, one id per named boundary group), the rest are fluid (group 0). The runner
+re-sorts both blocks by cell every step, so neighbours are close in memory; ``ids`` keeps
+each particle's original index for output.
+
+Precision. Positions stay float64: a 7-digit float32 position in a 10 m tank resolves
+only ~1 micron, and the time integration of x += v*dt with dt ~ 1e-5 s loses steps of
+1e-8 m in float32. The interaction arithmetic is only pair differences (r_ab ~ dp), for
+which float32 would suffice, but measured here the gather kernel is limited by candidate
+rejection and branch work, not by memory bandwidth (see benchmarks/sph.py), so float32
+copies of the neighbour arrays did not pay off enough to justify a second code path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FLUID = 0
+
+
+@dataclass
+class Particles:
+    """Per-particle state. ``mass`` is common to all particles: rho0*dp^dim [kg]."""
+
+    pos: np.ndarray  # (3, n) position [m]
+    vel: np.ndarray  # (3, n) velocity [m/s]
+    rho: np.ndarray  # (n,) density [kg/m^3]
+    group: np.ndarray  # (n,) int32, 0 = fluid, >= 1 = boundary group
+    ghost: np.ndarray  # (3, n) vector from a boundary particle to its mDBC ghost node [m]
+    ref: np.ndarray  # (3, n) reference (initial) position, for prescribed / rigid motion [m]
+    ids: np.ndarray  # (n,) int64 original index
+    nb: int  # number of boundary particles (stored first)
+    mass: float
+
+    @property
+    def n(self) -> int:
+        return self.rho.shape[0]
+
+    @property
+    def nf(self) -> int:
+        return self.n - self.nb
+
+    @property
+    def fluid(self) -> slice:
+        return slice(self.nb, self.n)
+
+    @property
+    def boundary(self) -> slice:
+        return slice(0, self.nb)
+
+    def permute(self, perm: np.ndarray) -> None:
+        """Reorder all particles by ``perm`` (which must keep boundary first)."""
+        for name in ("pos", "vel", "ghost", "ref"):
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[:, perm]))
+        for name in ("rho", "group", "ids"):
+            setattr(self, name, getattr(self, name)[perm])
+
+    def in_group(self, group: int) -> np.ndarray:
+        """Indices of the particles of one group (current order)."""
+        return np.flatnonzero(self.group == group)

@@ -1,0 +1,219 @@
+"""The SPH run: a time step as a short sequence of named kernels.
+
+    step:  neighbour cells (sort by cell, halos, cell starts)
+           evaluate  = refresh view -> boundary update (mDBC) -> interactions -> forces
+           integrate (symplectic: predict, hooks, evaluate, correct; Verlet: one update)
+           hooks (moving boundaries, bodies, damping zones) -> stability checks
+
+Hooks are callables ``hook(sim, t, dt)`` run after every position update (also after the
+symplectic predictor, at t + dt/2); they may read ``sim.forces`` (fluid force [N] on
+each boundary group from the last evaluation) and move boundary particles. This is where
+prescribed motion, wavemakers, floating bodies and damping zones plug in.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .boundaries import mdbc_density
+from .generator import Case
+from .integrators import Symplectic, Verlet, cfl_dt
+from .neighbours import CellGrid, build, sort_particles
+from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
+from .physics import constants, interact, pressure, refresh_density
+from .settings import Settings
+from .stability import check_fixed_dt, check_step
+
+
+class Simulation:
+    """A WCSPH simulation of a :class:`Case` with :class:`Settings`.
+
+    ``domain``: (lo, hi) box [m] the particles must stay in (default: the particles'
+    bounding box, widened by 4h and, upwards, by the fluid height). ``periodic`` and
+    ``symmetry`` take :class:`neighbours.Periodic` / :class:`neighbours.Symmetry` planes.
+    """
+
+    def __init__(self, case: Case, settings: Settings, *, domain=None, periodic=(), symmetry=(),
+                 hooks=(), probes=()):
+        if case.dim != settings.dim or abs(case.dp - settings.dp) > 1e-12 * settings.dp:
+            raise ValueError("case and settings disagree on dim or dp")
+        self.settings, self.case = settings, case
+        s = settings
+        self.c0 = s.sound_speed(case.fluid_height())
+        self.cst = constants(s, self.c0)
+        self.particles = case.particles(s.rho0, self.c0, s.gravity)
+        self.group_ids = case.group_ids
+        self.periodic, self.symmetry = list(periodic), list(symmetry)
+        self.hooks, self.probes = list(hooks), list(probes)
+        self.grid = CellGrid.around(*self._domain(domain), s.h, s.cell_reach, s.dim)
+        self.integrator = Symplectic(self.particles.n) if s.integrator == "symplectic" \
+            else Verlet(self.particles.n, s.verlet_every)
+        n = self.particles.n
+        self.ace, self.drho = np.zeros((3, n)), np.zeros(n)
+        self.viscmax, self.nfluid = np.zeros(n), np.ones(n, np.int64)
+        self.gravity = np.array([0.0, 0.0, -s.gravity])
+        self.t, self.dt, self.dt_first = 0.0, 0.0, 0.0
+        self.steps = self.evaluations = self.outside = 0
+        self.forces = {}
+        self.wall_time = 0.0
+        self._neighbour_cells()
+        self._evaluate()
+
+    # -- the step, as named kernels -------------------------------------------------------
+
+    def step(self) -> float:
+        """Advance one time step; returns dt [s]."""
+        t0 = time.perf_counter()
+        self.dt = self._time_step()
+        dt, p, rho0 = self.dt, self.particles, self.settings.rho0
+        if isinstance(self.integrator, Symplectic):
+            self.integrator.predict(p, self.ace, self.drho, dt, rho0)
+            self._run_hooks(self.t + 0.5 * dt, 0.5 * dt)
+            self._evaluate()
+            self.integrator.correct(p, self.ace, self.drho, dt, rho0)
+        else:
+            self.integrator.step(p, self.ace, self.drho, dt, rho0)
+        self.t += dt
+        self.steps += 1
+        self._run_hooks(self.t, dt)
+        self._wrap_periodic()
+        self._neighbour_cells()
+        check_step(self)
+        self._evaluate()
+        self.wall_time += time.perf_counter() - t0
+        return dt
+
+    def _neighbour_cells(self) -> None:
+        p = self.particles
+        self.outside, perm = sort_particles(p, self.grid)
+        self.nfluid = self.nfluid[perm]  # the mDBC activity flags carry over
+        self.integrator.permute(perm)
+        self._group_index = {}
+        self.neighbours = build(p, self.grid, self.settings.h, self.periodic, self.symmetry)
+
+    def _evaluate(self) -> None:
+        """Forces at the current state: view refresh, boundary update, interactions."""
+        p, nl, cst = self.particles, self.neighbours, self.cst
+        nl.refresh(p)
+        refresh_density(nl, p.rho, cst)
+        if self.settings.boundary == "mdbc":
+            mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.start,
+                         *self.grid.args(), cst, self.settings.dim, p.rho)
+            refresh_density(nl, p.rho, cst, boundary_only=True)
+        interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.start,
+                 *self.grid.args(), cst, self.ace, self.drho, self.viscmax, self.nfluid)
+        self.forces = self._group_forces()
+        self.ace[:, p.nb:] += self.gravity[:, None]
+        self.evaluations += 1
+
+    def _time_step(self) -> float:
+        s, nb = self.settings, self.particles.nb
+        dt_cfl = cfl_dt(self.ace[:, nb:], self.viscmax[nb:], s.h, self.c0, s.cfl)
+        if s.dt is not None:
+            if s.strict_cfl:
+                check_fixed_dt(s.dt, dt_cfl, self.t)
+            dt_cfl = s.dt
+        if self.steps == 0:
+            self.dt_first = dt_cfl
+        return dt_cfl
+
+    def _group_forces(self) -> dict:
+        p = self.particles
+        g = p.group[: p.nb]
+        ng = len(self.group_ids) + 1
+        f = np.stack([np.bincount(g, weights=self.ace[d, : p.nb], minlength=ng) for d in range(3)])
+        return {name: p.mass * f[:, k] for name, k in self.group_ids.items()}
+
+    def _run_hooks(self, t: float, dt: float) -> None:
+        for hook in self.hooks:
+            hook(self, t, dt)
+
+    def _wrap_periodic(self) -> None:
+        p = self.particles
+        for pl in self.periodic:
+            x = p.pos[pl.axis, p.nb:]
+            x[:] = pl.lo + np.mod(x - pl.lo, pl.hi - pl.lo)
+
+    def _domain(self, domain):
+        if domain is not None:
+            return domain
+        s, pos = self.settings, self.particles.pos
+        lo, hi = pos.min(axis=1) - 4 * s.h, pos.max(axis=1) + 4 * s.h
+        hi[2] += self.case.fluid_height()
+        return lo, hi
+
+    # -- queries --------------------------------------------------------------------------
+
+    def group_index(self, group) -> np.ndarray:
+        """Indices (current order) of a boundary group, by id or name."""
+        gid = self.group_ids[group] if isinstance(group, str) else group
+        if gid not in self._group_index:
+            self._group_index[gid] = self.particles.in_group(gid)
+        return self._group_index[gid]
+
+    def pressure(self) -> np.ndarray:
+        return pressure(self.particles.rho, self.settings, self.c0)
+
+    def sample(self) -> dict:
+        """Probe values and group forces now."""
+        values = sample(self, self.probes)
+        values.update({f"force/{k}": v for k, v in self.forces.items()})
+        return values
+
+    @property
+    def particle_evaluations(self) -> int:
+        return self.evaluations * self.particles.n
+
+    # -- the run --------------------------------------------------------------------------
+
+    def run(self, t_end: float, *, output=None, every: float | None = None,
+            snapshots=None, snapshot_every: float | None = None, progress: bool = True,
+            callback=None) -> "Simulation":
+        """Advance to ``t_end`` [s]. Writes probe/force time series to ``output`` (HDF5)
+        every ``every`` seconds, particle snapshots to ``snapshots`` (a path stem: .h5
+        and numbered .vtu files) every ``snapshot_every`` seconds; ``callback(sim)`` is
+        called after each step."""
+        writer = None
+        if output is not None:
+            widths = {pr.name: KINDS[pr.kind] for pr in self.probes}
+            widths.update({f"force/{k}": 3 for k in self.group_ids})
+            writer = SeriesWriter(output, widths, {"dp": self.settings.dp, "c0": self.c0})
+        bar = _progress(self, t_end) if progress else None
+        next_out, next_snap, n_snap = self.t, self.t, 0
+        ev0, wall0 = self.particle_evaluations, self.wall_time
+        try:
+            while self.t < t_end - 1e-12:
+                if writer is not None and self.t >= next_out - 1e-12:
+                    writer.append(self.t, self.sample())
+                    next_out += every or 0.0
+                if snapshots is not None and self.t >= next_snap - 1e-12:
+                    write_snapshot_h5(f"{snapshots}.h5", self)
+                    write_vtu(f"{snapshots}_{n_snap:04d}.vtu", self)
+                    n_snap += 1
+                    next_snap += snapshot_every or t_end
+                dt = self.step()
+                if callback is not None:
+                    callback(self)
+                if bar is not None:
+                    rate = (self.particle_evaluations - ev0) / max(self.wall_time - wall0, 1e-9)
+                    bar.set_postfix_str(f"t={self.t:.4f}s dt={dt:.2e}s n={self.particles.n} "
+                                        f"{rate / self.settings.evaluations_per_step:.3g} "
+                                        "particle-steps/s", refresh=False)
+                    bar.update(dt)
+            if writer is not None:
+                writer.append(self.t, self.sample())
+        finally:
+            if writer is not None:
+                writer.close()
+            if bar is not None:
+                bar.close()
+        return self
+
+
+def _progress(sim, t_end):
+    from tqdm import tqdm
+
+    return tqdm(total=t_end - sim.t, unit="s sim", bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} "
+                "[{elapsed}<{remaining}, {postfix}]", mininterval=1.0)

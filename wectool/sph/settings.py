@@ -1,0 +1,79 @@
+"""Solver settings of the weakly-compressible SPH model (DualSPHysics formulation).
+
+Defaults follow DualSPHysics where it has one: artificial viscosity alpha = 0.01,
+delta-SPH delta = 0.1, CFL number 0.2, Verlet re-synchronisation every 40 steps, speed of
+sound c0 = coefsound*sqrt(g*h_water). ``coefh = 1.0`` gives DualSPHysics' dam-break
+setting h/dp = 1.73 in 3D; the WEC setting used by this project is ``coefh = 1.2``
+(h/dp = 1.70 in 2D, 2.08 in 3D), a smoother kernel for the long, gentle wave runs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import SceneError, check_range
+from .kernels import smoothing_length
+
+WEC_COEFH = 1.2
+DAMBREAK_COEFH = 1.0
+
+
+@dataclass
+class Settings:
+    """Physical and numerical parameters; all SI."""
+
+    dim: int = 2
+    dp: float = 0.02  # particle spacing [m]
+    coefh: float = WEC_COEFH  # h = coefh*sqrt(dim)*dp
+    coefsound: float = 10.0  # c0 = coefsound*sqrt(g*h_water)
+    h_water: float | None = None  # depth for c0 [m]; None: the fluid's initial height
+    rho0: float = 1000.0  # reference density [kg/m^3]
+    gravity: float = 9.81  # [m/s^2], acting in -z
+    alpha: float = 0.01  # Monaghan artificial viscosity
+    delta: float = 0.1  # delta-SPH density diffusion (0 switches it off)
+    diffusion: str = "fourtakas"  # "fourtakas" (hydrostatic part removed) or "molteni"
+    boundary: str = "mdbc"  # "mdbc" or "dbc"
+    integrator: str = "symplectic"  # "symplectic" (2 evaluations/step) or "verlet" (1)
+    cfl: float = 0.2
+    dt: float | None = None  # fixed time step [s]; None = variable from the CFL conditions
+    strict_cfl: bool = True  # a fixed dt above the CFL limit stops the run at once
+    verlet_every: int = 40
+    rho_bounds: tuple = (0.8, 1.2)  # allowed fluid density range, in units of rho0
+    dt_collapse: float = 1e-3  # stop when dt falls below this fraction of the first dt
+    cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
+
+    def __post_init__(self):
+        if self.dim not in (2, 3):
+            raise SceneError("sph.dim", f"{self.dim!r}; allowed 2 or 3")
+        check_range("sph.dp", self.dp, 0, None, low_open=True)
+        check_range("sph.coefh", self.coefh, 0.5, 3.0)
+        check_range("sph.coefsound", self.coefsound, 1.0, 100.0)
+        check_range("sph.alpha", self.alpha, 0.0, 1.0)
+        check_range("sph.delta", self.delta, 0.0, 1.0)
+        check_range("sph.cfl", self.cfl, 0.0, 1.0, low_open=True)
+        for field, value, allowed in (("sph.diffusion", self.diffusion, ("fourtakas", "molteni")),
+                                      ("sph.boundary", self.boundary, ("mdbc", "dbc")),
+                                      ("sph.integrator", self.integrator, ("symplectic", "verlet"))):
+            if value not in allowed:
+                raise SceneError(field, f"{value!r}; allowed {' or '.join(allowed)}")
+        if self.dt is not None:
+            check_range("sph.dt", self.dt, 0, None, low_open=True)
+        if self.cell_reach not in (1, 2, 3):
+            raise SceneError("sph.cell_reach", f"{self.cell_reach!r}; allowed 1, 2 or 3")
+
+    @property
+    def h(self) -> float:
+        return smoothing_length(self.dp, self.coefh, self.dim)
+
+    @property
+    def mass(self) -> float:
+        return self.rho0 * self.dp**self.dim
+
+    def sound_speed(self, h_water: float) -> float:
+        """c0 = coefsound*sqrt(g*h_water) [m/s]."""
+        return self.coefsound * math.sqrt(self.gravity * (self.h_water or h_water))
+
+    @property
+    def evaluations_per_step(self) -> int:
+        return 2 if self.integrator == "symplectic" else 1
