@@ -473,7 +473,8 @@ class Cummins:
 
     pto: a closed-loop PIController (F = k z + b v, optionally saturated) or None;
     drag_cd, drag_area [m^2] (default waterplane area), b_f [N s/m]: viscous terms, or a
-    ``correction`` object (see wectool.model) whose b_f must be a constant here;
+    ``correction`` object (see wectool.model; a b_f that varies with omega is taken at
+    ``omega_ref`` [rad/s]);
     nonlinear_hydrostatics: rho g V(z) - M g from the hull instead of -K_hs z;
     radiation: "state_space" (fitted, fast) or "convolution" (direct, for checking);
     fit_tol: the state-space fit error bound; memory: convolution memory [s].
@@ -482,21 +483,26 @@ class Cummins:
     def __init__(self, device, hydro, pto=None, drag_cd: float = 0.0, drag_area: float | None = None,
                  b_f: float = 0.0, correction=None, nonlinear_hydrostatics: bool = False,
                  radiation: str = "state_space", fit_tol: float = 0.01, memory: float = 30.0,
-                 z_limit: float = 10.0):
+                 z_limit: float = 10.0, omega_ref: float | None = None):
         if radiation not in ("state_space", "convolution"):
             raise SceneError("radiation", f"{radiation!r}; allowed 'state_space' or 'convolution'")
         if pto is not None and not getattr(pto, "closed_loop", False):
             raise SceneError("pto", "Cummins pto must be a closed-loop law (PIController); "
                              "pass prescribed forces as run(forcing=...)")
         corr = correction if correction is not None else Correction(b_f, drag_cd, drag_area)
-        if callable(corr.b_f):
-            raise SceneError("correction.b_f", "the time-domain model needs a constant b_f [N s/m]")
+        b_lin = corr.b_f
+        if callable(b_lin):  # a frequency-dependent b_f has one time-domain value only at omega_ref
+            probe = np.asarray(b_lin(np.array([0.5, 5.0])), float)
+            if omega_ref is None and not np.allclose(probe, probe[0]):
+                raise SceneError("omega_ref", "the correction's b_f depends on frequency: give the dominant "
+                                 "frequency omega_ref [rad/s] for a time-domain run")
+            b_lin = float(np.asarray(b_lin(np.array([omega_ref if omega_ref is not None else 0.5])))[0])
         self.device, self.hydro, self.pto = device, hydro, pto
         self.coeffs = HeaveCoefficients(hydro)
         area = getattr(corr, "area", None)
         area = device.hydrostatics().waterplane_area if area is None else float(area)
         self.c_drag = 0.5 * device.rho * float(corr.cd or 0.0) * area
-        self.b_lin = float(corr.b_f or 0.0)
+        self.b_lin = float(b_lin or 0.0)
         self.radiation_mode = radiation
         self.rad = fit_radiation(hydro, tol=fit_tol)
         self.a_inf = self.rad.a_inf
