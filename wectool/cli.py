@@ -51,6 +51,56 @@ def format_scene(scene) -> str:
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
 
 
+# `wectool run`: scene method -> (module, function(scene, out, hydro) -> written paths).
+RUNNERS = {
+    "frequency": ("wectool.model", "run_scene"),
+    "cummins": ("wectool.timedomain", "run_scene"),
+}
+
+
+def _scene_and_out(args):
+    from pathlib import Path
+
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    return scene, Path(args.out) if args.out else Path(scene.run.output)
+
+
+def _cmd_run(args) -> int:
+    import importlib
+
+    scene, out = _scene_and_out(args)
+    if scene.method not in RUNNERS:
+        raise SceneError("scene.method", f"{scene.method!r} cannot be run here; `wectool run` knows {sorted(RUNNERS)}")
+    module, func = RUNNERS[scene.method]
+    hydro = None
+    if args.hydro:
+        from .model import scene_hydro
+
+        hydro = scene_hydro(scene, args.hydro)
+    for path in getattr(importlib.import_module(module), func)(scene, out, hydro):
+        print(f"wrote {path}")
+    return 0
+
+
+def _cmd_gains(args) -> int:
+    from . import plots
+    from .model import scene_hydro
+    from .sweep import scene_gain_study
+
+    scene, out = _scene_and_out(args)
+    study = scene_gain_study(scene, scene_hydro(scene, args.hydro), args.nk, args.nb, args.k_range, args.b_range)
+    out.mkdir(parents=True, exist_ok=True)
+    k, b, p = study.best
+    print(f"{scene.name}: best stable PI gains k_pto = {k:.6g} N/m, b_pto = {b:.6g} N s/m, "
+          f"mean absorbed power {p:.6g} W; {100 * (1 - study.stable.mean()):.1f} % of the grid unstable")
+    for path in (study.save(out / f"{scene.name}_gains.h5"),
+                 plots.gain_contour(study, out / f"{scene.name}_gains.png", title=f"{scene.name}: PI gain study")):
+        print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wectool",
@@ -63,6 +113,22 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("info", help="print a scene's device, hydrostatics, PTO and waves")
     p.add_argument("scene", help="scene file (TOML)")
     p.set_defaults(func=_cmd_info)
+
+    p = sub.add_parser("run", help="run a scene with its method (frequency, cummins) -> HDF5 + PNG")
+    p.add_argument("scene", help="scene file (TOML)")
+    p.add_argument("--out", help="output folder (default: the scene's run.output)")
+    p.add_argument("--hydro", help="HydroData HDF5 file to use instead of running the BEM")
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("gains", help="PI gain study (k_pto x b_pto) for a scene's waves -> HDF5 + PNG")
+    p.add_argument("scene", help="scene file (TOML)")
+    p.add_argument("--out", help="output folder (default: the scene's run.output)")
+    p.add_argument("--hydro", help="HydroData HDF5 file to use instead of running the BEM")
+    p.add_argument("--nk", type=int, default=201, help="grid points in k_pto")
+    p.add_argument("--nb", type=int, default=201, help="grid points in b_pto")
+    p.add_argument("--k-range", type=float, nargs=2, metavar=("MIN", "MAX"), help="k_pto range [N/m]")
+    p.add_argument("--b-range", type=float, nargs=2, metavar=("MIN", "MAX"), help="b_pto range [N s/m]")
+    p.set_defaults(func=_cmd_gains)
     return parser
 
 

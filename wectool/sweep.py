@@ -146,3 +146,23 @@ def gain_study_sea(model, hs: float, tp: float, k, b, gamma: float = 3.3, n_freq
     """Gain study in a JONSWAP sea state (Hs [m], Tp [s]) on n_freq frequencies of the band."""
     w, w2f = model.spectral_excitation(hs, tp, gamma, n_freq)
     return _study(model, k, b, w, w2f, {"type": "jonswap", "hs": hs, "tp": tp, "gamma": gamma, "n_freq": n_freq})
+
+
+def scene_gain_study(scene, hydro, nk: int = 201, nb: int = 201, k_range=None, b_range=None) -> GainStudy:
+    """Gain study for a scene's waves (regular or irregular) with the scene's device.
+
+    Default grids: k_pto over [-K_hs, 1.5 K_hs], b_pto over [-6 max B, 2 max B].
+    """
+    from .model import FrequencyModel
+    from .waves import IrregularWave, RegularWave
+
+    model = FrequencyModel(scene.device, hydro)
+    k_range = k_range or (-model.stiffness, 1.5 * model.stiffness)
+    bmax = float(np.max(model.coeffs.b_data))
+    b_range = b_range or (-6 * bmax, 2 * bmax)
+    k, b = np.linspace(*k_range, int(nk)), np.linspace(*b_range, int(nb))
+    if isinstance(scene.waves, RegularWave):
+        return gain_study_regular(model, scene.waves.height, scene.waves.period, k, b)
+    if isinstance(scene.waves, IrregularWave):
+        return gain_study_sea(model, scene.waves.hs, scene.waves.tp, k, b, gamma=scene.waves.gamma)
+    raise SceneError("waves", "a gain study needs regular or irregular waves in the scene")

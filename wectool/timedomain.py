@@ -587,3 +587,26 @@ class Cummins:
                 "a_inf": self.a_inf, "nonlinear_hydrostatics": self.nonlinear_hydrostatics,
                 "pto": None if self.pto is None else self.pto.describe()}
         return TimeSeries(t, *out[:, :3].T, f_exc_h[::2], f_ext_h[::2], *out[:, 3:].T, meta=meta)
+
+
+def run_scene(scene, out, hydro=None) -> list:
+    """Cummins run of a scene (its force and/or waves, its PTO in closed loop, initial heave);
+    writes ``<name>_cummins.h5`` and ``.png`` into ``out``."""
+    from pathlib import Path
+
+    from . import plots
+    from .model import scene_hydro
+
+    hydro = hydro if hydro is not None else scene_hydro(scene)
+    solver = Cummins(scene.device, hydro, pto=scene.pto)
+    forcing = [f for f in (scene.force, scene.waves) if f is not None]
+    r = scene.run
+    ts = solver.run(r.duration, r.dt, forcing, z0=r.initial_heave, ramp_time=r.ramp_time)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    h5 = ts.save(out / f"{scene.name}_cummins.h5")
+    png = plots.time_series(ts, out / f"{scene.name}_cummins.png", title=f"{scene.name}: Cummins, "
+                            f"state-space radiation order {solver.rad.order}")
+    print(f"{scene.name}: {len(ts.t) - 1} steps of {r.dt:g} s; max |z| = {np.max(np.abs(ts.z)):.4g} m, "
+          f"max |F_pto| = {np.max(np.abs(ts.f_pto)):.4g} N, mean absorbed power {ts.mean_power(r.duration / 2):.4g} W")
+    return [h5, png]

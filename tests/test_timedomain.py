@@ -1,0 +1,119 @@
+"""Cummins model: impulse response, A_inf, state-space fit against analytic truth; steady state
+against the frequency domain; state space against convolution; nonlinear hydrostatics; a
+divergent closed loop."""
+
+import numpy as np
+import pytest
+
+from conftest import A_INF, analytic_hydro, analytic_irf, analytic_k
+from wectool.control import MonochromaticForce, PIController
+from wectool.errors import InstabilityError
+from wectool.metrics import harmonic_fit, index_of_agreement
+from wectool.model import FrequencyModel
+from wectool.timedomain import Cummins, added_mass_inf, fit_radiation, radiation_irf
+from wectool.waves import IrregularWave
+
+CASE130 = MonochromaticForce(800.0, 0.60, ramp_time=5.0)
+
+
+def _last_periods(ts, f_hz, n=10):
+    return ts.t >= ts.t[-1] - n / f_hz
+
+
+def test_irf_from_damping_matches_analytic(analytic_wavebot_hydro):
+    t = np.linspace(0.02, 10.0, 200)
+    k = radiation_irf(analytic_wavebot_hydro.omega, analytic_wavebot_hydro.radiation_damping[:, 0, 0], t)
+    assert np.max(np.abs(k - analytic_irf(t))) < 1e-3 * analytic_irf(0.0)
+
+
+def test_a_inf_from_ogilvie(wavebot_device):
+    hydro = analytic_hydro(wavebot_device, with_a_inf=False)
+    assert added_mass_inf(hydro) == pytest.approx(A_INF, rel=1e-3)
+
+
+def test_state_space_fit_reproduces_a_and_b(analytic_wavebot_hydro):
+    rad = fit_radiation(analytic_wavebot_hydro)
+    w = 2 * np.pi * np.linspace(0.2, 2.0, 300)
+    k = analytic_k(w)
+    b_true, a_true = k.real, A_INF + k.imag / w
+    assert np.max(np.abs(rad.damping(w) - b_true)) < 0.02 * b_true.max()
+    assert np.max(np.abs(rad.added_mass(w) - a_true) / a_true) < 0.02
+    assert np.all(np.linalg.eigvals(rad.Ar).real < 0)  # stable
+    assert rad.passive and rad.min_damping >= -1e-3 * rad.k_scale
+    assert rad.order <= 8
+    t = np.linspace(0.0, 8.0, 100)
+    assert np.max(np.abs(rad.irf(t) - analytic_irf(t))) < 0.03 * analytic_irf(0.0)
+
+
+def test_case130_steady_state_matches_frequency_domain(wavebot_device, analytic_wavebot_hydro):
+    fd = FrequencyModel(wavebot_device, analytic_wavebot_hydro).response_to_force(800.0, CASE130.omega)
+    ts = Cummins(wavebot_device, analytic_wavebot_hydro).run(100.0, 0.01, CASE130)
+    last = _last_periods(ts, 0.6)
+    for name, ref in (("z", fd.z), ("v", fd.v)):
+        x = getattr(ts, name)[last]
+        amp = harmonic_fit(ts.t[last], x, 0.6)
+        assert abs(amp) == pytest.approx(abs(ref), rel=0.01)
+        assert abs(np.angle(amp / ref)) < 0.01
+        assert index_of_agreement(x, np.real(ref * np.exp(1j * CASE130.omega * ts.t[last]))) > 0.99
+
+
+def test_state_space_agrees_with_convolution(wavebot_device, analytic_wavebot_hydro):
+    ss = Cummins(wavebot_device, analytic_wavebot_hydro).run(60.0, 0.01, CASE130)
+    cv = Cummins(wavebot_device, analytic_wavebot_hydro, radiation="convolution", memory=15.0).run(60.0, 0.01, CASE130)
+    scale = np.max(np.abs(cv.z))
+    assert np.max(np.abs(ss.z - cv.z)) < 0.01 * scale
+    assert np.max(np.abs(ss.f_rad - cv.f_rad)) < 0.01 * np.max(np.abs(cv.f_rad))
+
+
+def test_irregular_wave_power_matches_frequency_domain(wavebot_device, analytic_wavebot_hydro):
+    pto = PIController(3527.0, -1754.0)
+    sea = IrregularWave(hs=0.2, tp=1.6, duration=100.0, seed=4)
+    fd = FrequencyModel(wavebot_device, analytic_wavebot_hydro, pto=pto).response_to_sea(sea)
+    ts = Cummins(wavebot_device, analytic_wavebot_hydro, pto=pto).run(200.0, 0.01, sea)
+    # the record repeats after 100 s: the mean over the last period is the FD sum
+    assert ts.mean_power(100.0) == pytest.approx(fd.power, rel=0.01)
+
+
+def test_nonlinear_hydrostatics_change_large_motion_only(wavebot_device, analytic_wavebot_hydro):
+    """The WaveBot's vertical wall spans z = -0.16 m to the 0.2 m freeboard: up to 0.16 m of
+    heave the exact volume is linear in z and both models agree (to 1e-6 here); at 1000 N,
+    0.60 Hz the linear amplitude is 0.21 m and the nonlinear one is more than 20 % larger
+    (the cone softens the spring, the resonance moves toward the forcing)."""
+    amps = {}
+    for force in (700.0, 1000.0):
+        sig = MonochromaticForce(force, 0.6, ramp_time=5.0)
+        for nl in (False, True):
+            ts = Cummins(wavebot_device, analytic_wavebot_hydro, nonlinear_hydrostatics=nl).run(80.0, 0.01, sig)
+            last = _last_periods(ts, 0.6)
+            amps[force, nl] = abs(harmonic_fit(ts.t[last], ts.z[last], 0.6))
+    assert amps[700.0, False] < 0.16
+    assert amps[700.0, True] == pytest.approx(amps[700.0, False], rel=1e-6)
+    assert amps[1000.0, False] > 0.16
+    assert amps[1000.0, True] > 1.2 * amps[1000.0, False]
+
+
+def test_unstable_gains_diverge_and_are_flagged(wavebot_device, analytic_wavebot_hydro):
+    bad = PIController(3527.0, 3000.0)
+    model = FrequencyModel(wavebot_device, analytic_wavebot_hydro)
+    poles = model.poles(bad)
+    assert np.max(poles.real) > 0
+    solver = Cummins(wavebot_device, analytic_wavebot_hydro, pto=bad)
+    with pytest.raises(InstabilityError) as info:
+        solver.run(200.0, 0.01, z0=0.01)
+    assert info.value.cause == "divergent closed loop"
+    # before it leaves the range, the run grows at the rate of the unstable pole pair
+    ts = solver.run(6.0, 0.01, z0=0.01)
+    peak = lambda a, b: np.max(np.abs(ts.z[(ts.t >= a) & (ts.t < b)]))  # noqa: E731
+    assert np.log(peak(5.0, 6.0) / peak(3.0, 4.0)) / 2.0 == pytest.approx(np.max(poles.real), rel=0.03)
+    good = Cummins(wavebot_device, analytic_wavebot_hydro, pto=PIController(3527.0, -1754.0))
+    assert np.max(np.abs(good.run(60.0, 0.01, z0=0.05).z[-500:])) < 1e-3
+
+
+def test_closed_loop_lti_matches_frequency_model(wavebot_device, analytic_wavebot_hydro):
+    pto = PIController(3527.0, -1754.0)
+    model = FrequencyModel(wavebot_device, analytic_wavebot_hydro, pto=pto)
+    sys = model.closed_loop()
+    w = 2 * np.pi * np.array([0.3, 0.6, 1.0, 1.5])
+    h = np.array([sys(1j * wi) for wi in w])  # (n, 2 outputs, 1 input): F -> (z, v)
+    v_lti = h[:, 1, 0]
+    assert np.allclose(v_lti, 1.0 / model.impedance(w, include_pto=True), rtol=0.01)

@@ -1,0 +1,87 @@
+"""Figures (matplotlib, Agg backend, written to PNG). SI units on every axis."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def time_series(ts, path, title: str = "") -> Path:
+    """Heave, velocity and the forces on the float of a Cummins TimeSeries."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    ax[0].plot(ts.t, ts.z)
+    ax[0].set_ylabel("z [m]")
+    ax[1].plot(ts.t, ts.v)
+    ax[1].set_ylabel("v [m/s]")
+    for name in ("f_exc", "f_ext", "f_pto", "f_rad"):
+        y = getattr(ts, name)
+        if np.any(y != 0):
+            ax[2].plot(ts.t, y, label=name, lw=0.8)
+    ax[2].legend(loc="upper right", fontsize=8)
+    ax[2].set_ylabel("force [N]")
+    ax[2].set_xlabel("t [s]")
+    ax[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def response_spectrum(freq_hz, zi, path, title: str = "", z=None, power=None) -> Path:
+    """Impedance Re/Im [N s/m] (and heave amplitude [m] if given) over frequency [Hz]."""
+    plt = _pyplot()
+    n = 2 if z is None else 3
+    fig, ax = plt.subplots(n, 1, sharex=True, figsize=(8, 2.6 * n))
+    ax[0].plot(freq_hz, np.real(zi), ".-")
+    ax[0].set_ylabel("Re Zi [N s/m]")
+    ax[1].plot(freq_hz, np.imag(zi), ".-")
+    ax[1].axhline(0.0, color="k", lw=0.5)
+    ax[1].set_ylabel("Im Zi [N s/m]")
+    if z is not None:
+        ax[2].plot(freq_hz, np.abs(z), ".-")
+        ax[2].set_ylabel("|z| [m]")
+    ax[-1].set_xlabel("f [Hz]")
+    ax[0].set_title(title + ("" if power is None else f"  (mean absorbed power {power:.3g} W)"))
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def gain_contour(study, path, title: str = "") -> Path:
+    """Mean absorbed power over (k_pto, b_pto), unstable region hatched, best point marked."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    kk, bb = np.meshgrid(study.k, study.b, indexing="ij")
+    power = np.ma.masked_invalid(study.power)
+    if power.count():
+        levels = np.linspace(max(0.0, float(power.min())), float(power.max()), 21)
+        if levels[-1] > levels[0]:
+            cs = ax.contourf(kk, bb, power, levels=levels, cmap="viridis")
+            fig.colorbar(cs, ax=ax, label="mean absorbed power [W]")
+    unstable = (~study.stable).astype(float)
+    if unstable.any():
+        ax.contourf(kk, bb, unstable, levels=[0.5, 1.5], colors="none", hatches=["////"])
+        ax.contour(kk, bb, unstable, levels=[0.5], colors="r", linewidths=1.0)
+    k, b, p = study.best
+    if np.isfinite(p):
+        ax.plot(k, b, "r*", ms=12, label=f"best: k = {k:.4g} N/m, b = {b:.4g} N s/m, P = {p:.3g} W")
+        ax.legend(loc="lower left", fontsize=8)
+    ax.set_xlabel("k_pto [N/m]")
+    ax.set_ylabel("b_pto [N s/m]")
+    ax.set_title((title + "\n" if title else "") + "hatched: unstable closed loop; white: power <= 0", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
