@@ -188,9 +188,10 @@ class FrequencyModel:
             b_eq = _GAUSSIAN * self.drag * (brentq(excess, 0.0, top, xtol=1e-14) if top > 0 else 0.0)
         else:
             c = _DESCRIBING * self.drag
-            top = np.minimum(fabs / np.abs(z_tot), np.sqrt(fabs / c))
+            zabs = np.abs(z_tot)
+            top = (zabs + np.sqrt(zabs**2 + 4 * c * fabs)) / (2 * c)  # x|Z + cx| >= x(cx - |Z|) >= |F|
             lo, hi = np.zeros_like(top), top
-            for _ in range(80):  # bisection on x*|Z + c*x| = |F|, monotone for Re Z >= 0
+            for _ in range(100):  # bisection on x*|Z + c*x| = |F| (monotone for Re Z >= 0)
                 mid = 0.5 * (lo + hi)
                 over = mid * np.abs(z_tot + c * mid) > fabs
                 hi, lo = np.where(over, mid, hi), np.where(over, lo, mid)
@@ -333,8 +334,7 @@ class FrequencyModel:
             p = self.sea_power(*(x * scale), hs, tp, gamma, n)
             return 1e30 if not math.isfinite(p) else -p
 
-        opt = minimize(neg, np.array([k0, b0]) / scale, method="Nelder-Mead",
-                       options={"xatol": 1e-6, "fatol": 1e-9 * max(1.0, -neg(np.array([k0, b0]) / scale))})
+        opt = minimize(neg, np.array([k0, b0]) / scale, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-9})
         k, b = opt.x * scale
         return float(k), float(b), -float(opt.fun)
 

@@ -524,6 +524,10 @@ class Cummins:
         elif isinstance(wave, IrregularWave):
             w, a = wave.omega, wave.amplitudes
             keep = (w >= self.coeffs.band[0]) & (w <= self.coeffs.band[1])
+            kept = np.sum(np.abs(a[keep]) ** 2) / max(np.sum(np.abs(a) ** 2), 1e-300)
+            if kept < 0.99:
+                warnings.warn(f"only {100 * kept:.1f} % of the sea state's energy lies in the hydro band "
+                              f"[{self.coeffs.band[0]:.3g}, {self.coeffs.band[1]:.3g}] rad/s", stacklevel=3)
             w, f = w[keep], self.coeffs.excitation(w[keep]) * a[keep]
         else:
             raise SceneError("waves", f"unsupported wave object {type(wave).__name__}")
