@@ -1,0 +1,106 @@
+"""The project's own panel-method BEM solver (linear potential flow, numba).
+
+SI units, z up, still water at z = 0, waves in +x, complex amplitudes of exp(+i*omega*t).
+
+    hd = wectool.bem.solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,),
+                           panel_size=..., n_theta=..., lid=True, symmetry=True)
+
+returns a :class:`wectool.hydro.HydroData`. Modules: :mod:`.mesh` (panels from the hull),
+:mod:`.green` (Green functions and panel integrals), :mod:`.solver` (radiation and
+diffraction, block-circulant symmetry reduction).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..device import DOF_NAMES
+from ..errors import SceneError
+
+__all__ = ["solve", "panel_mesh"]
+
+
+def panel_mesh(hull, **options):
+    from .mesh import panel_mesh as _pm
+
+    return _pm(hull, **options)
+
+
+def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progress=None,
+          infinite_frequency=True, **mesh_options):
+    """Added mass, radiation damping and excitation of ``device`` at frequencies ``omega``.
+
+    ``dofs``: any of surge, sway, heave, roll, pitch, yaw (moments about the device's centre
+    of gravity); ``headings`` [rad], waves from -x toward +x at 0; ``depth`` [m] or inf;
+    ``progress``: a callable(n) advanced once per frequency (e.g. tqdm.update).
+    Mesh options: ``panel_size`` [m], ``n_theta``, ``refine``, ``lid`` (True), ``lid_depth``,
+    ``symmetry`` (True: use the hull's rotational symmetry).
+    """
+    from ..hydro import HydroData
+    from .mesh import panel_mesh as _pm
+    from .solver import Problem
+
+    t0 = time.perf_counter()
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    if omega.size == 0 or np.any(~np.isfinite(omega)) or np.any(omega <= 0):
+        raise SceneError("omega", "frequencies must be finite and > 0 rad/s")
+    if np.any(np.diff(omega) <= 0):
+        raise SceneError("omega", "frequencies must be strictly increasing")
+    dofs = tuple(dofs)
+    bad = [d for d in dofs if d not in DOF_NAMES]
+    if bad or not dofs or len(set(dofs)) != len(dofs):
+        raise SceneError("dofs", f"{list(dofs)}; choose distinct names from {list(DOF_NAMES)}")
+    depth = float(depth)
+    if not (depth > 0):
+        raise SceneError("depth", f"{depth:g} m; must be > 0 or inf")
+    headings = np.atleast_1d(np.asarray(headings, dtype=float))
+    mesh = _pm(device.hull, **mesh_options)
+    prob = Problem(mesh, dofs, device.center_of_gravity, depth, device.rho, device.g)
+    t_setup = time.perf_counter() - t0
+    nw, nd, nh = len(omega), len(dofs), len(headings)
+    A = np.zeros((nw, nd, nd))
+    B = np.zeros((nw, nd, nd))
+    FK = np.zeros((nw, nh, nd), complex)
+    DIF = np.zeros((nw, nh, nd), complex)
+    for k, w in enumerate(omega):
+        r = prob.frequency(w, headings)
+        A[k], B[k] = r["A"], r["B"]
+        if nh:
+            FK[k], DIF[k] = r["FK"], r["DIF"]
+        if progress is not None:
+            progress(1)
+    a_inf = prob.infinite_frequency() if infinite_frequency else None
+    wall = time.perf_counter() - t0
+    khs = hydrostatic_stiffness(device, dofs)
+    summary = mesh.summary()
+    summary["volume"] = float(device.hydrostatics().volume)
+    prov = {"code": "wectool.bem", "method": "constant-strength source panels, exact Rankine integrals",
+            "green_function": "infinite depth: tabulated PV integral + asymptotics" if math.isinf(depth)
+            else "finite depth: pole at m0 via deep table + log term + exponential fit of the rest",
+            "irregular_frequency_lid": bool(np.any(mesh.is_lid)),
+            "modes_solved": list(map(int, prob.modes)), "settings": {k: v for k, v in mesh_options.items()},
+            "wall_time_s": wall, "setup_time_s": t_setup, "n_frequencies": nw}
+    return HydroData(omega=omega, dofs=dofs, headings=headings, added_mass=A, radiation_damping=B,
+                     excitation_force=FK + DIF, hydrostatic_stiffness=khs, froude_krylov_force=FK,
+                     diffraction_force=DIF, added_mass_inf=a_inf, depth=depth, rho=device.rho,
+                     g=device.g, mesh=summary, provenance=prov)
+
+
+def hydrostatic_stiffness(device, dofs):
+    """Linear hydrostatic stiffness for the requested DOFs (heave, roll, pitch terms)."""
+    hs = device.hydrostatics()
+    rho_g = device.rho * device.g
+    K6 = np.zeros((6, 6))
+    K6[2, 2] = hs.stiffness
+    if any(d in dofs for d in ("roll", "pitch")):
+        # roll/pitch: rho g (I_wp + V z_b) - m g z_g, waterplane second moment from its area
+        # (circular waterplane of the axisymmetric hull); coupling heave-pitch vanishes there
+        awp = hs.waterplane_area
+        i_wp = awp**2 / (4 * np.pi)
+        gm = rho_g * (i_wp + hs.volume * hs.center_of_buoyancy[2]) - device.mass * device.g * device.center_of_gravity[2]
+        K6[3, 3] = K6[4, 4] = gm
+    idx = [DOF_NAMES.index(d) for d in dofs]
+    return K6[np.ix_(idx, idx)]
