@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import wendland, wendland_f
-from .neighbours import cell_of
+from .neighbours import cell_of, strip
 from .physics import AD, FK, H, MASS, RHO0
 
 DET_MIN = 1e-3
@@ -86,10 +86,8 @@ def mdbc_density(pos, ghost, active, nb, npos, nrho, start, lo, inv, ncx, ncy, n
             ix, iy, iz = cell_of(xg, yg, zg, lo, inv, ncx, ncy, ncz)
             for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
                 for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                    row = ncx * (cy + ncy * cz)
-                    j0 = start[nc + row + max(ix - reach, 0)]
-                    j1 = start[nc + row + min(ix + reach, ncx - 1) + 1]
-                    for j in range(j0, j1):
+                    c_lo, c_hi = strip(xg, yg, zg, cy, cz, lo, inv, ncx, ncy, h2x4)
+                    for j in range(start[nc + c_lo], start[nc + c_hi]):
                         dx, dy, dz = npos[0, j] - xg, npos[1, j] - yg, npos[2, j] - zg
                         r2 = dx * dx + dy * dy + dz * dz
                         if r2 >= h2x4:

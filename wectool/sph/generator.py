@@ -181,6 +181,22 @@ def layers_for(h: float, dp: float) -> float:
     return math.ceil(2.0 * h / dp - 1e-9) * dp
 
 
+def hydrostatic(points, surface: float, dp: float, rho0: float, c0: float, g: float):
+    """Fluid at rest: Tait density for p = rho0*g*(surface - z) (the weight above each
+    lattice point) and z compressed from the block's bottom so that every particle's
+    volume m/rho equals its spacing (z' = z_b + int rho0/rho dz). Without the compression
+    a lattice at spacing dp holds its particles ~p/(rho0*c0^2) too far apart and the SPH
+    pressure gradient comes out that much too weak (2 % at coefsound = 10)."""
+    z_b = points[:, 2].min() - 0.5 * dp
+    zz = np.linspace(z_b, max(surface, points[:, 2].max()), 4001)
+    ratio = (1.0 + 7.0 * g * np.maximum(surface - zz, 0.0) / (c0 * c0)) ** (-1.0 / 7.0)
+    zc = z_b + np.concatenate([[0.0], np.cumsum(0.5 * (ratio[1:] + ratio[:-1]) * np.diff(zz))])
+    p = rho0 * g * np.maximum(surface - points[:, 2], 0.0)
+    out = points.copy()
+    out[:, 2] = np.interp(points[:, 2], zz, zc)
+    return out, rho0 * (1.0 + 7.0 * p / (rho0 * c0 * c0)) ** (1.0 / 7.0)
+
+
 @dataclass
 class Case:
     """Collects fluid blocks and named boundary groups into one particle set."""
@@ -191,7 +207,8 @@ class Case:
     groups: dict = field(default_factory=dict)  # name -> (points, ghost vectors)
 
     def add_fluid(self, points, velocity=None, surface=None) -> None:
-        """Fluid particles; ``surface`` [m]: free-surface height for hydrostatic density."""
+        """Fluid particles; ``surface`` [m]: free-surface height of a fluid at rest, for
+        hydrostatic density and compression (see :func:`hydrostatic`)."""
         points = np.asarray(points, float)
         vel = np.zeros_like(points) if velocity is None else np.broadcast_to(velocity, points.shape)
         self.fluid.append((points, np.array(vel, float), surface))
@@ -220,12 +237,12 @@ class Case:
         bid = [np.full(len(g[0]), k + 1, np.int32) for k, g in enumerate(self.groups.values())]
         fx = [f[0] for f in self.fluid]
         rho_f = []
-        for pts, _, surf in self.fluid:
+        for k, (pts, _, surf) in enumerate(self.fluid):
             if surf is None:
                 rho_f.append(np.full(len(pts), rho0))
-            else:  # Tait inverted for p = rho0*g*(surface - z)
-                p = rho0 * gravity * np.maximum(surf - pts[:, 2], 0.0)
-                rho_f.append(rho0 * (1.0 + 7.0 * p / (rho0 * c0 * c0)) ** (1.0 / 7.0))
+            else:
+                fx[k], rho = hydrostatic(pts, surf, self.dp, rho0, c0, gravity)
+                rho_f.append(rho)
         pos = np.concatenate(bx + fx).T.copy()
         n, nb = pos.shape[1], sum(len(x) for x in bx)
         vel = np.zeros((3, n))

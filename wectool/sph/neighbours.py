@@ -90,6 +90,7 @@ class NeighbourList:
     vel: np.ndarray  # (3, m)
     rho: np.ndarray  # (m,) filled by physics.gather_density
     p: np.ndarray  # (m,)
+    aliased: bool = False  # no halos: pos, vel, rho *are* the (sorted) state arrays
 
     @property
     def nb(self) -> int:
@@ -98,8 +99,9 @@ class NeighbourList:
 
     def refresh(self, particles: Particles) -> None:
         """Copy the current positions and velocities into the view."""
-        gather_kinematics(self.src, self.flip, self.shift, particles.pos, particles.vel,
-                          self.pos, self.vel)
+        if not self.aliased:
+            gather_kinematics(self.src, self.flip, self.shift, particles.pos, particles.vel,
+                              self.pos, self.vel)
 
 
 @njit(cache=True, parallel=True)
@@ -156,14 +158,33 @@ def cell_of(x, y, z, lo, inv, ncx, ncy, ncz):
     return ix, iy, iz
 
 
+@njit(cache=True, inline="always")
+def strip(x, y, z, cy, cz, lo, inv, ncx, ncy, r2max):
+    """Cell range [c_lo, c_hi) of the x-row (cy, cz) that can hold points within
+    sqrt(r2max) of (x, y, z): the row is trimmed to the sphere's chord at the row's
+    closest y-z distance (empty when the row misses the sphere)."""
+    size = 1.0 / inv
+    y0, z0 = lo[1] + cy * size, lo[2] + cz * size
+    dy = max(y0 - y, y - y0 - size, 0.0)
+    dz = max(z0 - z, z - z0 - size, 0.0)
+    rem = r2max - dy * dy - dz * dz
+    if rem <= 0.0:
+        return 0, 0
+    w = math.sqrt(rem)
+    row = ncx * (cy + ncy * cz)
+    c_lo = max(int(math.floor((x - w - lo[0]) * inv)), 0)
+    c_hi = min(int(math.floor((x + w - lo[0]) * inv)), ncx - 1)
+    return row + c_lo, row + c_hi + 1
+
+
 def sort_particles(particles: Particles, grid: CellGrid):
-    """Reorder the state by (block, cell); returns (particles outside the grid, perm),
-    new[i] = old[perm[i]]."""
+    """Reorder the state by (block, cell); returns (particles outside the grid, perm with
+    new[i] = old[perm[i]], cell start array of the sorted state)."""
     keys = np.empty(particles.n, np.int64)
     nout = cell_keys(particles.pos, particles.nb, *grid.args()[:-1], keys)
-    perm, _ = counting_sort(keys, 2 * grid.ncells)
+    perm, start = counting_sort(keys, 2 * grid.ncells)
     particles.permute(perm)
-    return nout, perm
+    return nout, perm, start
 
 
 def _halos(particles: Particles, h: float, periodic, symmetry):
@@ -194,10 +215,15 @@ def _halos(particles: Particles, h: float, periodic, symmetry):
     return src, flip, shift
 
 
-def build(particles: Particles, grid: CellGrid, h: float, periodic=(), symmetry=()) -> NeighbourList:
-    """Sorted neighbour view (real particles and halos) of the current state."""
+def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
+          symmetry=()) -> NeighbourList:
+    """Sorted neighbour view (real particles and halos) of a state sorted by
+    sort_particles (``start`` is its cell start array)."""
     src, flip, shift = _halos(particles, h, periodic, symmetry)
     m = src.shape[0]
+    if m == particles.n:  # no halos: the view is the state itself
+        return NeighbourList(grid, src, flip, shift, start, particles.pos, particles.vel,
+                             particles.rho, np.empty(m), aliased=True)
     pos, vel = np.empty((3, m)), np.empty((3, m))
     gather_kinematics(src, flip, shift, particles.pos, particles.vel, pos, vel)
     keys = np.empty(m, np.int64)

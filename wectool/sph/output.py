@@ -17,7 +17,7 @@ from numba import njit, prange
 
 from ..errors import SceneError
 from .kernels import wendland
-from .neighbours import cell_of
+from .neighbours import cell_of, strip
 from .physics import AD, H, MASS
 
 KINDS = {"pressure": 1, "velocity": 3, "elevation": 1}
@@ -47,9 +47,8 @@ def interpolate(points, npos, nvel, nrho, npres, start, lo, inv, ncx, ncy, ncz, 
         acc = np.zeros(5)
         for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
             for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                row = ncx * (cy + ncy * cz)
-                for j in range(start[nc + row + max(ix - reach, 0)],
-                               start[nc + row + min(ix + reach, ncx - 1) + 1]):
+                c_lo, c_hi = strip(x, y, z, cy, cz, lo, inv, ncx, ncy, 4.0 * h * h)
+                for j in range(start[nc + c_lo], start[nc + c_hi]):
                     r2 = (npos[0, j] - x) ** 2 + (npos[1, j] - y) ** 2 + (npos[2, j] - z) ** 2
                     if r2 >= 4.0 * h * h:
                         continue

@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import alpha_d, wendland_f
-from .neighbours import NeighbourList, cell_of
+from .neighbours import NeighbourList, cell_of, strip
 from .settings import Settings
 
 # indices into the constants vector handed to the kernels
@@ -60,16 +60,19 @@ def pressure(rho, s: Settings, c0: float):
 
 
 @njit(cache=True, parallel=True)
-def gather_density(src, rho, k0, k1, cst, nrho, npres):
-    """Copy densities into the neighbour view entries k0..k1 and evaluate their pressure."""
+def gather_density(src, rho, k0, k1, cst, copy, nrho, npres):
+    """Copy (if ``copy``) densities into the neighbour view entries k0..k1 and evaluate
+    their pressure."""
     for k in prange(k0, k1):
         r = rho[src[k]]
-        nrho[k] = r
+        if copy:
+            nrho[k] = r
         npres[k] = tait(r, cst[RHO0], cst[B])
 
 
 def refresh_density(nl: NeighbourList, rho, cst, boundary_only=False) -> None:
-    gather_density(nl.src, rho, 0, nl.nb if boundary_only else nl.src.shape[0], cst, nl.rho, nl.p)
+    gather_density(nl.src, rho, 0, nl.nb if boundary_only else nl.src.shape[0], cst,
+                   not nl.aliased, nl.rho, nl.p)
 
 
 @njit(cache=True, parallel=True)
@@ -97,9 +100,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, nc
         cnt = 0
         for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
             for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                row = ncx * (cy + ncy * cz)
-                c_lo = row + max(ix - reach, 0)
-                c_hi = row + min(ix + reach, ncx - 1) + 1
+                c_lo, c_hi = strip(xi, yi, zi, cy, cz, lo, inv, ncx, ncy, h2x4)
                 for blk in range(first_block, 2):
                     for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
                         dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]

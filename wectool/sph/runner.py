@@ -87,11 +87,12 @@ class Simulation:
 
     def _neighbour_cells(self) -> None:
         p = self.particles
-        self.outside, perm = sort_particles(p, self.grid)
+        self.outside, perm, start = sort_particles(p, self.grid)
         self.nfluid = self.nfluid[perm]  # the mDBC activity flags carry over
         self.integrator.permute(perm)
         self._group_index = {}
-        self.neighbours = build(p, self.grid, self.settings.h, self.periodic, self.symmetry)
+        self.neighbours = build(p, self.grid, self.settings.h, start, self.periodic,
+                                self.symmetry)
 
     def _evaluate(self) -> None:
         """Forces at the current state: view refresh, boundary update, interactions."""

@@ -1,0 +1,137 @@
+"""SPH speed benchmark: DualSPHysics' first example (3D dam break on an obstacle) and the
+2D dam break of Koshizuka & Oka (1996).
+
+3D geometry as DualSPHysics' CaseDambreak: tank 1.6 x 0.67 x 0.4 m from the origin, water
+column 0.4 x 0.67 x 0.3 m in the corner at the origin, obstacle 0.12 x 0.12 x 0.45 m with
+its corner at x = 0.9, y = 0.24. 2D: column 1 m x 2 m in a 4 m tank. dp is chosen for a
+target particle count (fluid + boundary). Throughput = particles x force evaluations / s
+(symplectic: 2 per step, Verlet: 1), numba compilation and setup excluded (timed from the
+second step on). Peak memory per particle = growth of the peak RSS over the run / particles.
+
+    python benchmarks/sph.py            # 100k, 300k, 1M; DBC and mDBC; h/dp = 1.73 and WEC
+    python benchmarks/sph.py --quick    # under a minute
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+
+import numpy as np
+
+from wectool import sph
+
+TANK3D, COLUMN3D = (1.6, 0.67, 0.4), (0.4, 0.67, 0.3)
+OBSTACLE = ((0.9, 0.24, 0.0), (1.02, 0.36, 0.45))
+
+
+def dambreak3d(dp: float, coefh: float, boundary: str):
+    s = sph.Settings(dim=3, dp=dp, coefh=coefh, boundary=boundary)
+    case = sph.Case(3, dp)
+    obstacle = sph.Box(*OBSTACLE)
+    t = sph.layers_for(s.h, dp)
+    case.add_fluid(sph.fluid_fill(sph.Box((0, 0, 0), COLUMN3D), dp, 3, exclude=[obstacle]),
+                   surface=COLUMN3D[2])
+    case.add_boundary("tank", *sph.tank((0, 0, 0), TANK3D, dp, 3, t))
+    case.add_boundary("obstacle", *sph.solid_layers(obstacle, dp, 3, t))
+    domain = (np.array([-t - 2 * s.h] * 3), np.array([TANK3D[0] + t + 2 * s.h,
+                                                        TANK3D[1] + t + 2 * s.h, 1.2]))
+    return case, s, domain
+
+
+def dambreak2d(dp: float, coefh: float, boundary: str):
+    s = sph.Settings(dim=2, dp=dp, coefh=coefh, boundary=boundary)
+    case = sph.Case(2, dp)
+    t = sph.layers_for(s.h, dp)
+    case.add_fluid(sph.fluid_fill(sph.Box((0, 0, 0), (1.0, 0, 2.0)), dp, 2), surface=2.0)
+    case.add_boundary("tank", *sph.tank((0, 0, 0), (4.0, 0, 2.5), dp, 2, t))
+    domain = (np.array([-t - 2 * s.h, 0, -t - 2 * s.h]), np.array([4 + t + 2 * s.h, 0, 4.0]))
+    return case, s, domain
+
+
+def count(build, dp, coefh, boundary="dbc") -> int:
+    case, _, _ = build(dp, coefh, boundary)
+    return sum(len(f[0]) for f in case.fluid) + sum(len(g[0]) for g in case.groups.values())
+
+
+def dp_for(build, n_target: int, coefh: float, dim: int) -> float:
+    """dp giving about n_target particles (a few secant steps on log n vs log dp)."""
+    dp = 0.01 if dim == 3 else 0.005
+    for _ in range(4):
+        n = count(build, dp, coefh)
+        slope = -2.7 if dim == 3 else -1.9
+        dp *= (n_target / n) ** (1.0 / slope)
+    return dp
+
+
+def rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def bench(build, n_target, coefh, boundary, steps, dim, integrator="symplectic"):
+    dp = dp_for(build, n_target, coefh, dim)
+    rss0 = rss_mb()
+    case, s, domain = build(dp, coefh, boundary)
+    s.integrator = integrator
+    sim = sph.Simulation(case, s, domain=domain)
+    sim.step()  # compile + warm caches
+    ev0, t0 = sim.evaluations, time.perf_counter()
+    for _ in range(steps):
+        sim.step()
+    wall = time.perf_counter() - t0
+    n = sim.particles.n
+    evals = sim.evaluations - ev0
+    mem = (rss_mb() - rss0) * 1e6 / n
+    return dict(case=f"{dim}D dam break", n=n, nf=sim.particles.nf, dp=dp, h_dp=s.h / dp,
+                bc=boundary, integ=integrator, steps=steps, evals=evals, wall=wall,
+                rate=n * evals / wall, t_sim=sim.t, mem=max(mem, 0.0))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
+    ap.add_argument("--steps", type=int, default=None, help="timed steps per case")
+    args = ap.parse_args(argv)
+    if args.quick:
+        plan = [(dambreak3d, 100_000, sph.DAMBREAK_COEFH, "dbc", 3),
+                (dambreak3d, 100_000, sph.DAMBREAK_COEFH, "mdbc", 3),
+                (dambreak2d, 20_000, sph.DAMBREAK_COEFH, "mdbc", 2)]
+        steps = args.steps or 3
+    else:
+        plan = [(dambreak3d, n, c, bc, 3) for n in (100_000, 300_000, 1_000_000)
+                for c in (sph.DAMBREAK_COEFH,) for bc in ("dbc", "mdbc")]
+        plan += [(dambreak3d, 300_000, sph.WEC_COEFH, bc, 3) for bc in ("dbc", "mdbc")]
+        plan += [(dambreak2d, n, c, "mdbc", 2) for n in (20_000, 80_000)
+                 for c in (sph.DAMBREAK_COEFH, sph.WEC_COEFH)]
+        steps = args.steps or 10
+    rows = []
+    head = (f"{'case':14s} {'particles':>9s} {'fluid':>8s} {'dp[m]':>8s} {'h/dp':>5s} {'bc':>5s} "
+            f"{'steps':>5s} {'evals':>5s} {'wall[s]':>8s} {'Mpe/s':>6s} {'B/part':>7s}")
+    print(head)
+    for build, n, c, bc, dim in plan:
+        r = bench(build, n, c, bc, steps, dim)
+        rows.append(r)
+        print(f"{r['case']:14s} {r['n']:9d} {r['nf']:8d} {r['dp']:8.5f} {r['h_dp']:5.2f} "
+              f"{r['bc']:>5s} {r['steps']:5d} {r['evals']:5d} {r['wall']:8.2f} "
+              f"{r['rate'] / 1e6:6.3f} {r['mem']:7.0f}", flush=True)
+
+    def pick(dim, bc, h_dp, n):
+        cand = [r for r in rows if r["case"].startswith(f"{dim}D") and r["bc"] == bc
+                and abs(r["h_dp"] - h_dp) < 0.01]
+        return min(cand, key=lambda r: abs(np.log(r["n"] / n))) if cand else None
+
+    n3 = 100_000 if args.quick else 300_000
+    dbc, mdbc = pick(3, "dbc", 1.73, n3), pick(3, "mdbc", 1.73, n3)
+    print(f"sph_3d_dambreak_dbc_{n3 // 1000}k: {dbc['rate'] / 1e6:.3f} M particle-evaluations/s")
+    print(f"sph_3d_dambreak_mdbc_{n3 // 1000}k: {mdbc['rate'] / 1e6:.3f} M particle-evaluations/s")
+    print(f"sph_mdbc_cost_over_dbc: {dbc['rate'] / mdbc['rate']:.3f} x")
+    r2 = [r for r in rows if r["case"].startswith("2D")][0]
+    print(f"sph_2d_dambreak_{r2['n'] // 1000}k: {r2['rate'] / 1e6:.3f} M particle-evaluations/s")
+    print(f"sph_memory_per_particle: {max(r['mem'] for r in rows):.0f} B")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
