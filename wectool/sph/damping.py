@@ -1,0 +1,128 @@
+"""Damping zones (DualSPHysics "Damping") and the sloping beach.
+
+Damping zone: a plane through ``origin`` with unit normal ``direction`` pointing into the
+zone. A fluid particle at signed distance s*L past the plane (L = ``length``) has each
+velocity component reduced every time step by
+
+    v_d <- v_d * (1 - min(1, dt*rate*f^2)*factor_d),   f = min(s, 1) for 0 < s <= 1 + overlimit/L
+
+so the velocity decays at the rate rate*f^2 [1/s]: zero at the zone start, quadratic in
+the distance, ``rate`` at the end and over ``overlimit`` [m] beyond it (default: all the
+way). ``factor`` (x, y, z) selects and weights the damped components. Run as a hook on
+full time steps only (the symplectic corrector recomputes the velocity from the start of
+the step, so damping the predicted velocity would be lost anyway).
+
+Beach: :class:`Slope` is the solid below a plane rising in +x with dz/dx = ``slope``
+from its toe (1:2 in the study: slope = 0.5); :func:`beach` makes its boundary layers
+(mDBC ghosts mirrored across the slope) between the toe and the flume end.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from ..errors import SceneError, check_range
+from .generator import lattice
+
+
+def full_step(sim, t: float) -> bool:
+    """True when a hook is called at the end of a step (sim.t == t), False after the
+    symplectic predictor (t = sim.t + dt/2)."""
+    return abs(t - sim.t) <= 1e-12 * max(1.0, abs(t))
+
+
+@njit(cache=True, parallel=True)
+def damp_velocities(pos, vel, nb, origin, normal, length, s_max, rate_dt, factor):
+    """Quadratic damping of the fluid velocities (particles nb..n) in one zone."""
+    for i in prange(nb, pos.shape[1]):
+        s = ((pos[0, i] - origin[0]) * normal[0] + (pos[1, i] - origin[1]) * normal[1]
+             + (pos[2, i] - origin[2]) * normal[2]) / length
+        if s <= 0.0 or s > s_max:
+            continue
+        f = min(s, 1.0)
+        red = min(1.0, rate_dt * f * f)
+        for d in range(3):
+            vel[d, i] *= 1.0 - red * factor[d]
+
+
+@dataclass
+class DampingZone:
+    """Damping zone hook (see module doc); lengths [m], ``rate`` [1/s]."""
+
+    origin: tuple
+    direction: tuple
+    length: float
+    rate: float = 10.0
+    overlimit: float = math.inf
+    factor: tuple = (1.0, 1.0, 1.0)
+
+    def __post_init__(self):
+        check_range("damping.length", self.length, 0.0, low_open=True)
+        check_range("damping.rate", self.rate, 0.0)
+        if not self.overlimit >= 0:
+            raise SceneError("damping.overlimit", f"{self.overlimit!r}; must be >= 0")
+        n = np.asarray(self.direction, dtype=float)
+        if n.shape != (3,) or not np.linalg.norm(n) > 0:
+            raise SceneError("damping.direction", f"{self.direction!r}; expected a non-zero (x, y, z)")
+        self._normal = n / np.linalg.norm(n)
+        self._origin = np.asarray(self.origin, dtype=float)
+        self._factor = np.asarray(self.factor, dtype=float)
+        if self._origin.shape != (3,) or self._factor.shape != (3,):
+            raise SceneError("damping", "origin and factor must be (x, y, z)")
+
+    def rate_at(self, points) -> np.ndarray:
+        """Velocity decay rate [1/s] at (m, 3) points (for plots and tests)."""
+        s = (np.asarray(points, float) - self._origin) @ self._normal / self.length
+        inside = (s > 0) & (s <= 1 + self.overlimit / self.length)
+        return np.where(inside, self.rate * np.minimum(s, 1.0) ** 2, 0.0)
+
+    def __call__(self, sim, t: float, dt: float) -> None:
+        if not full_step(sim, t):
+            return
+        p = sim.particles
+        damp_velocities(p.pos, p.vel, p.nb, self._origin, self._normal, float(self.length),
+                        1.0 + self.overlimit / self.length, dt * self.rate, self._factor)
+
+
+@dataclass
+class Slope:
+    """Solid below the plane z = toe_z + slope*(x - toe_x) (a beach rising in +x).
+
+    Shape interface of :mod:`generator`: ``sdf`` > 0 on the fluid side, ``closest_surface``.
+    """
+
+    toe_x: float
+    toe_z: float
+    slope: float = 0.5
+
+    def __post_init__(self):
+        check_range("beach.slope", self.slope, 0.0, low_open=True)
+        self.normal = np.array([-self.slope, 0.0, 1.0]) / math.hypot(self.slope, 1.0)
+
+    def sdf(self, x):
+        x = np.asarray(x, float)
+        return (x[:, 0] - self.toe_x) * self.normal[0] + (x[:, 2] - self.toe_z) * self.normal[2]
+
+    def closest_surface(self, x):
+        x = np.asarray(x, float)
+        return x - self.sdf(x)[:, None] * self.normal[None, :]
+
+
+def beach(slope: Slope, x_end: float, z_top: float, dp: float, dim: int, thickness: float,
+          y_range=(0.0, 0.0)):
+    """Boundary layers (points, ghost vectors) of a beach between its toe and ``x_end``,
+    from the toe height up to ``z_top`` [m]; in 3D it spans ``y_range``. The floor under
+    the toe (z < toe_z) and the end wall (x > x_end) belong to the tank."""
+    lo = (slope.toe_x, y_range[0], slope.toe_z)
+    hi = (x_end, y_range[1], z_top)
+    x = lattice(lo, hi, dp, dim)
+    d = slope.sdf(x)
+    x = x[(d < 0) & (d > -thickness)]
+    ghost = 2.0 * (slope.closest_surface(x) - x)
+    if dim == 2:
+        ghost[:, 1] = 0.0
+    return x, ghost
