@@ -152,9 +152,10 @@ class RadiationStateSpace:
         return np.real(np.exp(np.multiply.outer(np.atleast_1d(t), lam)) @ (cv * vb))
 
 
-def _levy_fit(sig, kn, n, iterations=30):
-    """Sanathanan-Koerner iterated linear LS for P(sig)/Q(sig), deg P = n-1, P(0) = 0, Q monic."""
-    w = np.ones(len(sig))
+def _levy_fit(sig, kn, n, weight, iterations=30):
+    """Sanathanan-Koerner iterated linear LS for P(sig)/Q(sig), deg P = n-1, P(0) = 0, Q monic,
+    with data weights ``weight``."""
+    w = weight.copy()
     q = None
     for _ in range(iterations):
         # unknowns: p_1..p_{n-1} (P = sum p_j sig^j), q_0..q_{n-1}
@@ -163,53 +164,121 @@ def _levy_fit(sig, kn, n, iterations=30):
         rhs = kn * sig**n * w
         x, *_ = np.linalg.lstsq(np.vstack([m.real, m.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)
         q = np.concatenate([[1.0], x[n - 1:][::-1]])  # highest power first
-        w = 1.0 / np.maximum(np.abs(np.polyval(q, sig)), 1e-12)
+        w = weight / np.maximum(np.abs(np.polyval(q, sig)), 1e-12)
     return q
 
 
-def _numerator_for(sig, kn, q, n):
-    """Best P (P(0) = 0, degree n-1) for a fixed denominator Q, linear LS on K - P/Q."""
-    qv = np.polyval(q, sig)
-    m = np.column_stack([sig**j / qv for j in range(1, n)]) if n > 1 else np.zeros((len(sig), 0))
-    x, *_ = np.linalg.lstsq(np.vstack([m.real, m.imag]), np.concatenate([kn.real, kn.imag]), rcond=None)
+def _ldp_least_squares(a, y, g):
+    """min ||a p - y|| subject to g p >= 0, as a least-distance programme solved by NNLS
+    (Lawson & Hanson 1974, ch. 23); None if infeasible."""
+    from scipy.optimize import nnls
+
+    q, r = np.linalg.qr(a)
+    c = q.T @ y
+    rinv = np.linalg.inv(r)
+    e = g @ rinv
+    m = np.vstack([e.T, -(e @ c)[None, :]])
+    d = np.zeros(m.shape[0])
+    d[-1] = 1.0
+    x, _ = nnls(m, d, maxiter=50 * m.shape[1])
+    res = m @ x - d
+    if abs(res[-1]) < 1e-12:
+        return None
+    return rinv @ (-res[:-1] / res[-1] + c)
+
+
+def _numerator_for(sig, kn, q, n, weight, wide):
+    """Best P (P(0) = 0, degree n-1) for a fixed denominator Q, weighted linear LS on K - P/Q;
+    where Re(P/Q) dips below zero on the ``wide`` grid, solved again under the linear
+    constraints Re(P/Q)(wide) >= 0: passivity enforced through the numerator."""
+
+    def basis(x):
+        qv = np.polyval(q, x)
+        return np.column_stack([x**j / qv for j in range(1, n)])
+
+    m = basis(sig) * weight[:, None]
+    a = np.vstack([m.real, m.imag])
+    y = np.concatenate([(kn * weight).real, (kn * weight).imag])
+    x, *_ = np.linalg.lstsq(a, y, rcond=None)
+    g = basis(wide).real
+    if np.min(g @ x) < 0:
+        xc = _ldp_least_squares(a, y, g)
+        x = xc if xc is not None else x
     return np.concatenate([x[::-1], [0.0]])  # p_{n-1} .. p_1, p_0 = 0
 
 
-def fit_radiation(hydro, tol: float = 0.01, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
+_FIT_CACHE: dict = {}
+
+
+def fit_radiation(hydro, tol: float = 0.02, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
+    """:func:`fit_radiation_uncached` memoised on the heave data (a few fits per session)."""
+    import hashlib
+
+    a, b, _, _ = hydro.heave()
+    h = hashlib.sha1()
+    for arr in (hydro.omega, a, b, hydro.added_mass_inf, np.array([tol, max_order, np.nan if a_inf is None else a_inf])):
+        h.update(np.ascontiguousarray(arr, float).tobytes())
+    key = h.hexdigest()
+    if key not in _FIT_CACHE:
+        if len(_FIT_CACHE) > 32:
+            _FIT_CACHE.clear()
+        _FIT_CACHE[key] = fit_radiation_uncached(hydro, tol, max_order, a_inf)
+    return _FIT_CACHE[key]
+
+
+def fit_radiation_uncached(hydro, tol: float = 0.02, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
     """Fit a stable, passive state-space model to K(iw) = B + iw(A - A_inf) over the data band.
 
     Orders 2..max_order are tried; the smallest whose error max|K_fit - K|/max|K| <= ``tol``
     and whose Re K_fit(iw) >= -1e-3 max|K| on [0.01 w_min, 100 w_max] is kept (else the most
-    accurate one, with a warning). Unstable poles are reflected into the left half plane and
-    the numerator refitted, so the model is always stable.
+    accurate passive one, with a warning); negative B data (numerical noise) are fitted as 0. Above the band the fit also sees, at half weight,
+    the power-law tail of B used by :func:`radiation_irf` and its Kramers-Kronig added mass. Unstable poles are reflected into the left half plane and
+    the numerator refitted (under Re K >= 0 constraints if needed), so the model is always
+    stable and, where the constraints can be met, passive.
     """
     check_range("fit.tol", tol, 0.0, 1.0, low_open=True)
     a, b, _, _ = hydro.heave()
     w = hydro.omega
     a_inf = added_mass_inf(hydro) if a_inf is None else float(a_inf)
+    if np.min(b) < -0.01 * np.max(b):
+        warnings.warn(f"radiation fit: B(w) data reach {np.min(b):.3g} N s/m < 0 (unphysical); "
+                      "fitted as 0 there", stacklevel=3)
+    b = np.maximum(b, 0.0)
     wf = np.linspace(w[0], w[-1], 300)
     af = CubicSpline(w, a)(wf) if len(w) >= 4 else np.interp(wf, w, a)
     bf = CubicSpline(w, b)(wf) if len(w) >= 4 else np.interp(wf, w, b)
     kf = bf + 1j * wf * (af - a_inf)
     omega0 = float(wf[np.argmax(np.abs(kf))])
     k_scale = float(np.max(np.abs(kf)))
-    sig, kn = 1j * wf / omega0, kf / k_scale
+    # soft data above the band: the power-law tail of B (as in radiation_irf) and A - A_inf
+    # from Kramers-Kronig on it, joined to the data at the band edge; half weight
+    wt = np.linspace(w[-1], 3 * w[-1], 61)[1:]
+    wn, bn = _damping_nodes(w, b)
+    top = wf >= wf[0] + 0.9 * (wf[-1] - wf[0])
+    mid = 0.5 * (wf[top][1:] + wf[top][:-1])
+    shift = np.median(np.interp(mid, wf, af - a_inf) - kramers_kronig_added_mass(w, b, mid))
+    kt = np.interp(wt, wn, bn) + 1j * wt * (kramers_kronig_added_mass(w, b, wt + 1e-7) + shift)
+    sig = 1j * np.concatenate([wf, wt]) / omega0
+    kn = np.concatenate([kf, kt]) / k_scale
+    weight = np.concatenate([np.ones(len(wf)), 0.5 * np.ones(len(wt))])
+    band = slice(0, len(wf))
     wide = 1j * np.geomspace(0.01 * w[0], 100 * w[-1], 2000) / omega0
     best = None
     for n in range(2, max_order + 1):
-        q = _levy_fit(sig, kn, n)
+        q = _levy_fit(sig, kn, n, weight)
         roots = np.roots(q)
         roots = np.where(roots.real >= 0, -np.abs(roots.real) - 1e-6 + 1j * roots.imag, roots)
         q = np.real(np.poly(roots))
-        p = _numerator_for(sig, kn, q, n)
-        err = float(np.max(np.abs(np.polyval(p, sig) / np.polyval(q, sig) - kn)))
+        p = _numerator_for(sig, kn, q, n, weight, wide[::10])
+        err = float(np.max(np.abs(np.polyval(p, sig[band]) / np.polyval(q, sig[band]) - kn[band])))
         min_re = float(np.min((np.polyval(p, wide) / np.polyval(q, wide)).real))
         ok = err <= tol and min_re >= -1e-3
-        if best is None or (ok and not best[4]) or (ok == best[4] and err < best[2] and not best[4]):
-            best = (p, q, err, min_re, ok, n)
+        rank = (not ok, min_re < -1e-3, err)  # accepted first, then passive, then by error
+        if best is None or rank < best[0]:
+            best = (rank, p, q, err, min_re, ok, n)
         if ok:
             break
-    p, q, err, min_re, ok, n = best
+    _, p, q, err, min_re, ok, n = best
     if not ok:
         warnings.warn(f"radiation fit: order {n} reaches error {err:.3g} (tol {tol:g}), "
                       f"min Re K = {min_re * k_scale:.3g} N s/m", stacklevel=2)
@@ -482,7 +551,7 @@ class Cummins:
 
     def __init__(self, device, hydro, pto=None, drag_cd: float = 0.0, drag_area: float | None = None,
                  b_f: float = 0.0, correction=None, nonlinear_hydrostatics: bool = False,
-                 radiation: str = "state_space", fit_tol: float = 0.01, memory: float = 30.0,
+                 radiation: str = "state_space", fit_tol: float = 0.02, memory: float = 30.0,
                  z_limit: float = 10.0, omega_ref: float | None = None):
         if radiation not in ("state_space", "convolution"):
             raise SceneError("radiation", f"{radiation!r}; allowed 'state_space' or 'convolution'")
