@@ -51,7 +51,7 @@ class ResultStore:
             with h5py.File(self.path, "r") as f:
                 same = (f.attrs.get("format") == FORMAT and json.loads(f.attrs["meta"]) == json.loads(json.dumps(self.meta))
                         and set(f["params"]) == set(self.params)
-                        and all(np.array_equal(f["params"][k][()], v) for k, v in self.params.items()))
+                        and all(np.array_equal(f["params"][k][()], v, equal_nan=True) for k, v in self.params.items()))
                 if not same:
                     raise SceneError(str(self.path), "holds a different sweep; choose another output or pass --overwrite")
                 self.done = f["done"][()].astype(bool)

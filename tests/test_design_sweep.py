@@ -1,0 +1,88 @@
+"""Design sweeps: physics of the hull family, identical executors, resumption after SIGKILL."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from wectool.design import SweepSettings, design_sweep, evaluate_design, grid_points
+
+SETTINGS = dict(n_freq=12, panel_size=0.15, nk=12, nb=12)
+
+
+def test_grid_points_and_wavebot_point(tmp_path):
+    pts = grid_points(radius=[0.7, 0.88], mass=[858.0])
+    assert len(pts["radius"]) == 2 and np.all(pts["wall_draft"] == 0.16)
+    res = evaluate_design((0.88, 0.16, 0.37, 0.35, 858.0), SweepSettings(cache=str(tmp_path), **SETTINGS))
+    # the undamped resonance estimate for the WaveBot is about 0.6-0.7 Hz (study: ~0.65 Hz)
+    assert 0.55 < res["resonance_hz"] < 0.75
+    assert res["stiffness"] == pytest.approx(1000 * 9.81 * math.pi * 0.88**2)
+    assert res["best_power"] > 0 and res["best_b_pto"] < 0  # absorbing gains are damping (b < 0)
+
+
+def test_executors_give_identical_files(tmp_path):
+    pts = grid_points(radius=[0.75, 0.9], cone_depth=[0.3])
+    files = {}
+    for ex, kw in (("serial", {}), ("process", {"workers": 2}), ("dask", {"scheduler": "inprocess", "workers": 2})):
+        s = SweepSettings(cache=str(tmp_path / f"cache_{ex}"), **SETTINGS)
+        files[ex] = design_sweep(pts, s, tmp_path / f"{ex}.h5", executor=ex, progress=False, **kw)
+    for key, ref in files["serial"].items():
+        for ex in ("process", "dask"):
+            assert np.array_equal(ref, files[ex][key], equal_nan=True), (ex, key)
+
+
+SCRIPT = """
+import sys
+from wectool.design import SweepSettings, design_sweep, grid_points
+pts = grid_points(radius=[0.7, 0.8, 0.9, 1.0], wall_draft=[0.1, 0.2])
+s = SweepSettings(cache=sys.argv[2], n_freq=12, panel_size=0.15, nk=12, nb=12)
+design_sweep(pts, s, sys.argv[1], executor="serial", progress=False, flush_seconds=0.0)
+"""
+
+
+def _done(path):
+    try:
+        with h5py.File(path, "r") as f:
+            return int(f["done"][()].sum())
+    except (OSError, KeyError):
+        return 0
+
+
+def test_sweep_killed_and_resumed_matches_uninterrupted(tmp_path):
+    out = tmp_path / "killed.h5"
+    cache = tmp_path / "cache"
+    proc = subprocess.Popen([sys.executable, "-c", SCRIPT, str(out), str(cache)])
+    deadline = time.monotonic() + 240
+    while _done(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done_at_kill = _done(out)
+    assert 1 <= done_at_kill < 8, done_at_kill
+
+    pts = grid_points(radius=[0.7, 0.8, 0.9, 1.0], wall_draft=[0.1, 0.2])
+    s = SweepSettings(cache=str(cache), n_freq=12, panel_size=0.15, nk=12, nb=12)
+    calls = []
+    import wectool.design as design
+
+    original = design.evaluate_design
+
+    def counting(point, settings):
+        calls.append(point)
+        return original(point, settings)
+
+    design.evaluate_design = counting
+    try:
+        resumed = design_sweep(pts, s, out, executor="serial", progress=False)
+    finally:
+        design.evaluate_design = original
+    assert len(calls) == 8 - done_at_kill  # only the missing points ran
+    full = design_sweep(pts, s, tmp_path / "full.h5", executor="serial", progress=False)
+    for key in full:
+        assert np.array_equal(full[key], resumed[key], equal_nan=True), key
