@@ -55,6 +55,7 @@ def format_scene(scene) -> str:
 RUNNERS = {
     "frequency": ("wectool.model", "run_scene"),
     "cummins": ("wectool.timedomain", "run_scene"),
+    "sph": ("wectool.sph.wec", "run_scene"),
 }
 
 

@@ -1,0 +1,238 @@
+"""A scene as an SPH numerical tank: build, run, record, compare with the fast model.
+
+``run_scene(scene)`` picks the cheapest tank that represents the scene (calm-water
+radiation tank for forced_radiation and free_decay: a quarter domain; the wave tank for
+the wave tests), prints the particle count and a run-time estimate, runs it with the
+scene's force/PTO acting on the float every time step, and writes
+
+    <out>/<name>_sph.h5   time series: /time, /body/body/{heave, heave_velocity, position,
+                          velocity, rotation, angular_velocity, fluid_force, fluid_moment,
+                          pto_force}, /force/<group>; attributes: dp, c0, particles, steps,
+                          wall time, particle-steps/s, d1 against the fast model
+    <out>/<name>_sph.png  heave, velocity and forces against the Cummins prediction for the
+                          same scene (BEM coefficients), with Willmott's d1.
+
+The [sph] table of the scene (validated here): preset ("quick" | "paper"), dp [m],
+duration [s] (overrides run.duration), coefsound, coefh, alpha, cfl, every [s] (output
+interval), threads (numba threads). A preset fills what the table leaves out.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SceneError, check_range
+from .output import SeriesWriter
+from .settings import Settings
+
+# quick: each case under ~15 min wall on the 2-core machine (unloaded); paper: the study's dp.
+PRESETS = {
+    "quick": {"dp": 0.10, "coefsound": 3.0, "max_duration": 10.0},
+    "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
+}
+KEYS = ("preset", "dp", "duration", "coefsound", "coefh", "alpha", "cfl", "every", "threads")
+
+
+@dataclass(frozen=True)
+class SphOptions:
+    """The validated [sph] table."""
+
+    preset: str
+    dp: float
+    duration: float
+    coefsound: float
+    coefh: float
+    alpha: float
+    cfl: float
+    every: float
+    threads: int | None
+
+    def settings(self, depth: float) -> Settings:
+        return Settings(dim=3, dp=self.dp, coefsound=self.coefsound, coefh=self.coefh,
+                        alpha=self.alpha, cfl=self.cfl, h_water=depth)
+
+
+def options(scene) -> SphOptions:
+    """Validate ``scene.sph`` (unknown keys, ranges) and fill it from its preset."""
+    raw = dict(scene.sph)
+    unknown = sorted(set(raw) - set(KEYS))
+    if unknown:
+        raise SceneError(f"sph.{unknown[0]}", f"unknown key; allowed keys are {', '.join(KEYS)}")
+    preset = raw.get("preset", "quick")
+    if preset not in PRESETS:
+        raise SceneError("sph.preset", f"{preset!r} is not allowed; one of {', '.join(PRESETS)}")
+    base = PRESETS[preset]
+    dp = check_range("sph.dp", raw.get("dp", base["dp"]), 0.002, 0.5)
+    duration = raw.get("duration", min(scene.run.duration, base["max_duration"]))
+    duration = check_range("sph.duration", duration, 0.0, 1e5, low_open=True)
+    threads = raw.get("threads")
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
+        raise SceneError("sph.threads", f"{threads!r}; expected an integer >= 1")
+    defaults = Settings()
+    return SphOptions(
+        preset=preset, dp=dp, duration=duration,
+        coefsound=check_range("sph.coefsound", raw.get("coefsound", base["coefsound"]), 1.0, 100.0),
+        coefh=check_range("sph.coefh", raw.get("coefh", defaults.coefh), 0.5, 3.0),
+        alpha=check_range("sph.alpha", raw.get("alpha", defaults.alpha), 0.0, 1.0),
+        cfl=check_range("sph.cfl", raw.get("cfl", defaults.cfl), 0.0, 1.0, low_open=True),
+        every=check_range("sph.every", raw.get("every", 0.02), 0.0, 10.0, low_open=True),
+        threads=threads)
+
+
+def build_tank(scene, opts: SphOptions):
+    """The tank for a scene and the forces on its float."""
+    from .tank import radiation_tank
+
+    forces = tuple(f for f in (scene.force, scene.pto) if f is not None)
+    if scene.test in ("forced_radiation", "free_decay"):
+        return radiation_tank(scene.device, opts.settings(1.5 if math.isinf(scene.depth) else scene.depth),
+                              forces=forces, initial_heave=scene.run.initial_heave,
+                              depth=1.5 if math.isinf(scene.depth) else scene.depth)
+    raise SceneError("scene.test", f"{scene.test!r}: the SPH wave tank (fixed_body_waves, "
+                     "moving_body_waves) is not built yet; SPH runs forced_radiation and free_decay")
+
+
+class Recorder:
+    """Runner callback: writes the Simulation's sample and the bodies' records every
+    ``every`` seconds to a :class:`SeriesWriter`."""
+
+    def __init__(self, path, sim, bodies, every: float, attrs: dict):
+        widths = {f"force/{k}": 3 for k in sim.group_ids}
+        for b in bodies:
+            widths.update(b.widths())
+        self.writer = SeriesWriter(path, widths, attrs)
+        self.sim, self.bodies, self.every = sim, bodies, every
+        self.next = sim.t
+        self(sim)
+
+    def __call__(self, sim) -> None:
+        if sim.t < self.next - 1e-12:
+            return
+        values = {f"force/{k}": v for k, v in sim.forces.items()}
+        for b in self.bodies:
+            values.update(b.sample(sim))
+        self.writer.append(sim.t, values)
+        self.next += self.every
+
+    def close(self) -> None:
+        self.writer.close()
+
+
+def read_series(path) -> dict:
+    """An SPH time-series file as {name: array} (time and the body columns squeezed)."""
+    import h5py
+
+    out = {}
+    with h5py.File(path, "r") as f:
+        out["time"] = f["time"][()]
+        for k, v in f["body/body"].items():
+            out[k] = v[()][:, 0] if v.shape[1] == 1 else v[()]
+        out["attrs"] = dict(f.attrs)
+    return out
+
+
+def fast_prediction(scene, t, hydro=None):
+    """Cummins heave z(t), v(t) for the same scene on the grid t (BEM coefficients), or
+    None when no hydrodynamic coefficients are available (reason printed)."""
+    from ..model import scene_hydro
+    from ..timedomain import Cummins
+
+    try:
+        hydro = hydro if hydro is not None else scene_hydro(scene)
+    except SceneError as exc:
+        print(f"{scene.name}: no fast-model comparison ({exc})")
+        return None
+    dt = float(t[1] - t[0])
+    solver = Cummins(scene.device, hydro, pto=scene.pto)
+    forcing = [f for f in (scene.force, scene.waves) if f is not None]
+    ts = solver.run(float(t[-1]), dt, forcing, z0=scene.run.initial_heave, ramp_time=scene.run.ramp_time)
+    return ts
+
+
+def compare(series: dict, ts) -> dict:
+    """d1 of SPH heave and velocity against the fast model on the fast model's grid."""
+    from ..metrics import index_of_agreement
+
+    z = np.interp(ts.t, series["time"], series["heave"])
+    v = np.interp(ts.t, series["time"], series["heave_velocity"])
+    return {"d1_z": index_of_agreement(z, ts.z), "d1_v": index_of_agreement(v, ts.v)}
+
+
+def plot(series: dict, ts, d1: dict, path, title: str) -> Path:
+    from ..plots import _pyplot
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    t = series["time"]
+    for k, (name, label) in enumerate((("heave", "z [m]"), ("heave_velocity", "v [m/s]"))):
+        ax[k].plot(t, series[name], label="SPH")
+        if ts is not None:
+            key = "z" if k == 0 else "v"
+            ax[k].plot(ts.t, getattr(ts, key), "--", label=f"Cummins (BEM), d1 = {d1[f'd1_{key}']:.3f}")
+        ax[k].set_ylabel(label)
+        ax[k].legend(loc="upper right", fontsize=8)
+    ax[2].plot(t, series["fluid_force"][:, 2] - np.mean(series["fluid_force"][:, 2]),
+               lw=0.8, label="SPH fluid force - mean")
+    ax[2].plot(t, series["pto_force"], lw=0.8, label="PTO / actuator force")
+    ax[2].set_ylabel("force [N]")
+    ax[2].set_xlabel("t [s]")
+    ax[2].legend(loc="upper right", fontsize=8)
+    ax[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def run_scene(scene, out=None, hydro=None, progress: bool = True) -> list:
+    """Run a scene's SPH tank; returns the written paths (HDF5, PNG). See the module doc."""
+    opts = options(scene)
+    if opts.threads is not None:
+        import numba
+
+        numba.set_num_threads(min(opts.threads, numba.config.NUMBA_NUM_THREADS))
+    out = Path(out if out is not None else scene.run.output)
+    out.mkdir(parents=True, exist_ok=True)
+    tank = build_tank(scene, opts)
+    sim = tank.simulation()
+    print(f"{scene.name}: {tank.description}; c0 = {sim.c0:.3g} m/s")
+    from .tank import estimate
+
+    est = estimate(sim, opts.duration)
+    print(f"{scene.name}: {est['particles']} particles, dt = {est['dt']:.3g} s, {est['steps']} steps for "
+          f"{opts.duration:g} s, {est['particle_steps_per_s']:.3g} particle-steps/s -> about "
+          f"{est['wall_s'] / 60:.1f} min", flush=True)
+    h5 = out / f"{scene.name}_sph.h5"
+    attrs = {"dp": opts.dp, "c0": sim.c0, "preset": opts.preset, "particles": sim.particles.n,
+             "scene": scene.name, "units": "SI: t [s], heave [m], velocity [m/s], force [N], moment [N m]"}
+    # the estimate advanced the run a little: restart from a fresh tank for a clean record
+    tank = build_tank(scene, opts)
+    sim = tank.simulation()
+    rec = Recorder(h5, sim, tank.bodies, opts.every, attrs)
+    t0 = time.perf_counter()
+    try:
+        sim.run(opts.duration, progress=progress, callback=rec)
+    finally:
+        wall = time.perf_counter() - t0
+        rec.writer.file.attrs.update({"steps": sim.steps, "wall_s": wall,
+                                      "particle_steps_per_s": sim.particles.n * sim.steps / max(wall, 1e-9)})
+        rec.close()
+    series = read_series(h5)
+    ts = fast_prediction(scene, series["time"], hydro)
+    d1 = compare(series, ts) if ts is not None else {}
+    if d1:
+        import h5py
+
+        with h5py.File(h5, "a") as f:
+            f.attrs.update(d1)
+    png = plot(series, ts, d1, out / f"{scene.name}_sph.png",
+               f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})")
+    print(f"{scene.name}: {sim.steps} steps in {wall:.0f} s ({sim.particles.n * sim.steps / wall:.3g} "
+          f"particle-steps/s); max |z| = {np.max(np.abs(series['heave'])):.4g} m"
+          + "".join(f", {k} = {v:.3f}" for k, v in d1.items()))
+    return [h5, png]
