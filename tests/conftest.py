@@ -9,6 +9,9 @@ A(0) = 730 kg falling to A_inf = 500 kg and B peaking at about 500 N s/m near 0.
 impulse response is K(t) = sum_j c_j exp(-zeta_j w_j t) (cos(wd t) - zeta_j w_j/wd sin(wd t)).
 Excitation: Haskind magnitude |X| = sqrt(4 rho g Cg B / k) (deep water) with a small
 phase lag -0.2 k [rad]. Stiffness: rho g A_wp of the WaveBot hull.
+
+``wavebot_hydro``: the project's own BEM for the WaveBot (deep water, 0.1-1.6 Hz, 31
+frequencies, 0.08 m panels with rotational symmetry; about 2 s), for the WaveBot cases.
 """
 
 from __future__ import annotations
@@ -62,3 +65,16 @@ def wavebot_device():
 @pytest.fixture(scope="session")
 def analytic_wavebot_hydro(wavebot_device):
     return analytic_hydro(wavebot_device)
+
+
+@pytest.fixture(scope="session")
+def wavebot_hydro(wavebot_device):
+    bem = pytest.importorskip("wectool.bem", reason="the BEM solver is not available")
+    hydro = bem.solve(wavebot_device, 2 * np.pi * np.linspace(0.1, 1.6, 31), depth=math.inf, panel_size=0.08)
+    # guard against a broken BEM (its own tests own that): B >= 0 and Haskind's relation
+    _, b, x, _ = hydro.heave()
+    w = hydro.omega
+    haskind = wavenumber(w) * np.abs(x) ** 2 / (4 * hydro.rho * hydro.g * group_velocity(w))
+    if np.min(b) < -0.01 * np.max(b) or np.max(np.abs(haskind - b)) > 0.05 * np.max(b):
+        pytest.skip("the BEM's WaveBot result fails B >= 0 / Haskind (B = k|X|^2/(4 rho g Cg)) checks")
+    return hydro

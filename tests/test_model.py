@@ -83,21 +83,26 @@ def test_drag_describing_function_fixed_point_and_optimum(wavebot_device, analyt
     assert max(scan) > p_opt * (1 - 1e-3)
 
 
-def test_case149_published_amplitudes(model):
+def test_case149_published_amplitudes(wavebot_device, wavebot_hydro):
     """Case149: H = 0.11 m, T = 1.58 s, k = 3527 N/m, b = -1754 N s/m (F = k z + b v).
 
     Published (experiment/SPH): heave amplitude about 0.02 m, actuator force about 160 N.
-    The linear model on the analytic WaveBot-like hydro gives |z| = 0.0234 m and
-    |F_pto| = 183 N: 17 % and 14 % above the published figures, as expected from a model
-    without viscous loss. The ratio |F|/|z| = |k + i w b| = 7.82 kN/m is fixed by the gains.
+    The linear model on the project's BEM (deep water) gives |z| = 0.0270 m and
+    |F_pto| = 211 N: 35 % and 32 % above the published figures; the model has no viscous
+    loss, so it overestimates the motion (2 m depth instead of deep water adds about 1 %:
+    0.0274 m, 214 N). The ratio |F|/|z| = |k + i w b| = 7.82 kN/m is fixed by the gains.
+    (On the analytic test hydro, whose B peaks at 500 instead of 1600 N s/m: 0.0234 m, 183 N.)
     """
+    model = FrequencyModel(wavebot_device, wavebot_hydro)
     res = model.response_to_wave(0.11, 1.58, pto=CASE149)
     assert res.stable
     z, f = abs(res.z), abs(res.f_pto)
-    assert z == pytest.approx(0.0234, abs=5e-4)
-    assert f == pytest.approx(183.0, abs=3.0)
-    assert 1.0 < z / 0.02 < 1.3 and 1.0 < f / 160.0 < 1.3
+    assert z == pytest.approx(0.0270, abs=5e-4)
+    assert f == pytest.approx(211.0, abs=4.0)
+    assert 1.2 < z / 0.02 < 1.5 and 1.2 < f / 160.0 < 1.5
     assert f / z == pytest.approx(abs(3527.0 + 1j * 2 * np.pi / 1.58 * -1754.0), rel=1e-9)
+    # the study's resonance (all methods) is about 0.65 Hz
+    assert model.resonance() / (2 * np.pi) == pytest.approx(0.65, abs=0.03)
 
 
 def test_unstable_gains_reported_not_computed(model):

@@ -44,17 +44,21 @@ def test_fft_impedance_of_a_known_system():
     assert np.allclose(zi, z_true, rtol=1e-9)
 
 
-def test_multisine_identification_through_cummins(wavebot_device, analytic_wavebot_hydro):
+def test_multisine_identification_through_cummins(wavebot_device, wavebot_hydro):
     """Pink multisine 0.25-1.00 Hz, 100 s period (the study's Case063 signal) through the
-    Cummins model; Zi by FFT over the last whole period within 2 % of the model's Zi."""
+    Cummins model of the BEM WaveBot; Zi by FFT over the last whole period within 2 % of
+    the frequency model's Zi; its Im(Zi) crosses zero at the study's 0.65 Hz (+-0.03)."""
     sig = MultisineForce(0.25, 1.0, 100.0, 300.0, seed=1, ramp_time=10.0)
-    ts = Cummins(wavebot_device, analytic_wavebot_hydro).run(200.0, 0.01, sig)
+    ts = Cummins(wavebot_device, wavebot_hydro).run(200.0, 0.01, sig)
     freq, zi = impedance_fft(ts.t[:-1], ts.f_ext[:-1], ts.v[:-1], 100.0, band=(0.25, 1.0), n_periods=1)
     assert len(freq) == 76
-    zm = FrequencyModel(wavebot_device, analytic_wavebot_hydro).impedance(2 * np.pi * freq)
+    zm = FrequencyModel(wavebot_device, wavebot_hydro).impedance(2 * np.pi * freq)
     assert np.max(np.abs(zi - zm) / np.abs(zm)) < 0.02
     smooth = smooth_spectrum(zi, window=9)
     assert np.max(np.abs(smooth - zm) / np.abs(zm)) < 0.02
+    i = np.nonzero(np.diff(np.sign(smooth.imag)))[0][0]
+    cross = np.interp(0.0, smooth.imag[i:i + 2], freq[i:i + 2])
+    assert cross == pytest.approx(0.65, abs=0.03)
 
 
 def test_monochromatic_least_squares_impedance(wavebot_device, analytic_wavebot_hydro):

@@ -45,9 +45,10 @@ def test_state_space_fit_reproduces_a_and_b(analytic_wavebot_hydro):
     assert np.max(np.abs(rad.irf(t) - analytic_irf(t))) < 0.03 * analytic_irf(0.0)
 
 
-def test_case130_steady_state_matches_frequency_domain(wavebot_device, analytic_wavebot_hydro):
-    fd = FrequencyModel(wavebot_device, analytic_wavebot_hydro).response_to_force(800.0, CASE130.omega)
-    ts = Cummins(wavebot_device, analytic_wavebot_hydro).run(100.0, 0.01, CASE130)
+def test_case130_steady_state_matches_frequency_domain(wavebot_device, wavebot_hydro):
+    """Case130 (800 N at 0.60 Hz) on the BEM WaveBot (deep water; the tank is 1.5 m deep)."""
+    fd = FrequencyModel(wavebot_device, wavebot_hydro).response_to_force(800.0, CASE130.omega)
+    ts = Cummins(wavebot_device, wavebot_hydro).run(120.0, 0.01, CASE130)
     last = _last_periods(ts, 0.6)
     for name, ref in (("z", fd.z), ("v", fd.v)):
         x = getattr(ts, name)[last]
@@ -74,22 +75,29 @@ def test_irregular_wave_power_matches_frequency_domain(wavebot_device, analytic_
     assert ts.mean_power(100.0) == pytest.approx(fd.power, rel=0.01)
 
 
-def test_nonlinear_hydrostatics_change_large_motion_only(wavebot_device, analytic_wavebot_hydro):
+def test_nonlinear_hydrostatics_change_large_motion_only(wavebot_device, wavebot_hydro):
     """The WaveBot's vertical wall spans z = -0.16 m to the 0.2 m freeboard: up to 0.16 m of
-    heave the exact volume is linear in z and both models agree (to 1e-6 here); at 1000 N,
-    0.60 Hz the linear amplitude is 0.21 m and the nonlinear one is more than 20 % larger
-    (the cone softens the spring, the resonance moves toward the forcing)."""
-    amps = {}
-    for force in (700.0, 1000.0):
+    heave the exact volume is linear in z, and the nonlinear run is the linear one shifted by
+    the static offset (rho V - M) g / K_hs = -0.8 mm (the hull displaces 856.1 kg, the float
+    weighs 858 kg): after removing the means the records agree to 0.2 % at 800 N, 0.60 Hz
+    (0.131 m). At 1500 N (0.246 m linear amplitude, 0.09 m into the cone) they differ by more
+    than 20 % of the amplitude (measured: 36 %)."""
+    k_hs = wavebot_device.hydrostatics().stiffness
+    offset = wavebot_device.restoring_force(0.0) / k_hs
+    diff = {}
+    for force in (800.0, 1500.0):
         sig = MonochromaticForce(force, 0.6, ramp_time=5.0)
+        runs = {}
         for nl in (False, True):
-            ts = Cummins(wavebot_device, analytic_wavebot_hydro, nonlinear_hydrostatics=nl).run(80.0, 0.01, sig)
-            last = _last_periods(ts, 0.6)
-            amps[force, nl] = abs(harmonic_fit(ts.t[last], ts.z[last], 0.6))
-    assert amps[700.0, False] < 0.16
-    assert amps[700.0, True] == pytest.approx(amps[700.0, False], rel=1e-6)
-    assert amps[1000.0, False] > 0.16
-    assert amps[1000.0, True] > 1.2 * amps[1000.0, False]
+            ts = Cummins(wavebot_device, wavebot_hydro, nonlinear_hydrostatics=nl).run(100.0, 0.01, sig)
+            runs[nl] = ts.z[_last_periods(ts, 0.6)]
+        lin, non = runs[False], runs[True]
+        if force == 800.0:
+            assert np.max(np.abs(lin)) < 0.16
+            assert np.mean(non) - np.mean(lin) == pytest.approx(offset, rel=0.05)
+        diff[force] = np.max(np.abs((non - non.mean()) - (lin - lin.mean()))) / np.max(np.abs(lin))
+    assert diff[800.0] < 2e-3
+    assert diff[1500.0] > 0.2
 
 
 def test_unstable_gains_diverge_and_are_flagged(wavebot_device, analytic_wavebot_hydro):
