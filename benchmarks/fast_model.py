@@ -9,10 +9,10 @@
 Accuracy alongside: Cummins steady state vs the frequency domain (Case130), state-space fit
 error.
 
-Hydro data: --hydro FILE, else the analytic WaveBot-like model of tests/conftest.py (exact
-Kramers-Kronig pair; what the tests use).
+Hydro data: --hydro FILE, --bem (the project's BEM, deep water), else the analytic
+WaveBot-like model of tests/conftest.py (exact Kramers-Kronig pair).
 
-    python benchmarks/fast_model.py [--quick] [--hydro FILE]
+    python benchmarks/fast_model.py [--quick] [--bem | --hydro FILE]
 """
 
 from __future__ import annotations
@@ -37,6 +37,14 @@ from wectool.waves import RegularWave
 def _hydro(args, device):
     if args.hydro:
         return HydroData.load(args.hydro), args.hydro
+    if args.bem:
+        import math
+
+        from wectool.bem import solve
+
+        t0 = time.perf_counter()
+        hydro = solve(device, 2 * np.pi * np.linspace(0.1, 1.6, 31), depth=math.inf, panel_size=0.08)
+        return hydro, f"wectool.bem, deep water, 31 frequencies 0.1-1.6 Hz, 0.08 m panels ({time.perf_counter() - t0:.1f} s)"
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
     from conftest import analytic_hydro
 
@@ -56,6 +64,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats (the same sizes; under a minute)")
     ap.add_argument("--hydro", help="HydroData HDF5 file (default: the analytic test model)")
+    ap.add_argument("--bem", action="store_true", help="use the project's BEM for the WaveBot (deep water)")
     ap.add_argument("--dt", type=float, default=0.01, help="Cummins time step [s]")
     args = ap.parse_args(argv)
     repeat = 2 if args.quick else 5

@@ -397,7 +397,8 @@ def scene_hydro(scene, hydro_file=None):
         from .bem import solve  # noqa: F401  (the BEM must exist)
     except ImportError:
         raise SceneError("hydro", "no HydroData: the BEM solver is not available; pass --hydro FILE") from None
-    return cached_bem(scene.device, scene.bem.omega, depth=scene.depth)
+    return cached_bem(scene.device, scene.bem.omega, depth=scene.depth, panel_size=scene.bem.panel_size,
+                      lid=scene.bem.lid)
 
 
 def run_scene(scene, out, hydro=None) -> list:

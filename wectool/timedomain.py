@@ -282,17 +282,35 @@ def fit_radiation_uncached(hydro, tol: float = 0.02, max_order: int = 12, a_inf:
     if not ok:
         warnings.warn(f"radiation fit: order {n} reaches error {err:.3g} (tol {tol:g}), "
                       f"min Re K = {min_re * k_scale:.3g} N s/m", stacklevel=2)
-    # controllable canonical form in sigma, then s = omega0*sigma
-    ah = np.zeros((n, n))
-    ah[0, :] = -q[1:]
-    ah[1:, :-1] = np.eye(n - 1)
-    bh = np.zeros(n)
-    bh[0] = 1.0
-    ch = np.asarray(p[1:] if len(p) > n else p, float)[-n:]
+    ah, bh, ch = _real_modal_form(q, p, n)  # in sigma; then s = omega0*sigma
     return RadiationStateSpace(Ar=omega0 * ah, Br=omega0 * bh, Cr=k_scale * ch, a_inf=a_inf, omega0=omega0,
                                k_scale=k_scale, num=np.trim_zeros(p, "f"), den=q, error=err,
                                band=(float(w[0]), float(w[-1])), min_damping=min_re * k_scale,
                                passive=min_re >= -1e-3)
+
+
+def _real_modal_form(q, p, n):
+    """(A, B, C) of P/Q in real modal form: A block diagonal (tridiagonal), 1x1 blocks for
+    real poles, [[a, b], [-b, a]] for each pair a +- ib. Built from the controllable
+    canonical form by its eigenvectors (columns Re v, Im v per pair)."""
+    a = np.zeros((n, n))
+    a[0, :] = -q[1:]
+    a[1:, :-1] = np.eye(n - 1)
+    b = np.zeros(n)
+    b[0] = 1.0
+    c = np.asarray(p, float)[-n:]
+    lam, vec = np.linalg.eig(a)
+    cols, i = [], 0
+    for k in np.argsort(-np.abs(lam.imag), kind="stable"):
+        if lam[k].imag > 1e-12 * max(1.0, abs(lam[k])):
+            cols += [vec[:, k].real, vec[:, k].imag]
+        elif abs(lam[k].imag) <= 1e-12 * max(1.0, abs(lam[k])):
+            cols.append(vec[:, k].real)
+    t = np.column_stack(cols)
+    tinv = np.linalg.inv(t)
+    am = tinv @ a @ t
+    am[np.abs(np.subtract.outer(np.arange(n), np.arange(n))) > 1] = 0.0  # exact zeros off the blocks
+    return am, tinv @ b, c @ t
 
 
 # --- closed loop as an LTI system --------------------------------------------------------
@@ -381,35 +399,48 @@ def _record(out, n, z, v, a, f_pto, f_rad, f_hs, f_visc):
 @njit(cache=True)
 def _run_state_space(n_steps, dt, z0, v0, f_half, ar, br, cr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
                      k_pto, b_pto, f_max, c_drag, b_lin, z_limit, out):
-    """RK4 over (z, v, xi); forcing sampled at half steps; returns the steps completed."""
+    """RK4 over (z, v, xi), xi' = Ar xi + Br v with Ar tridiagonal (real modal form);
+    forcing sampled at half steps; returns the steps completed."""
     nr = br.size
     nx = nr + 2
+    d0 = np.zeros(nr)
+    dl = np.zeros(nr)
+    du = np.zeros(nr)
+    for i in range(nr):
+        d0[i] = ar[i, i]
+        if i > 0:
+            dl[i] = ar[i, i - 1]
+        if i < nr - 1:
+            du[i] = ar[i, i + 1]
     x = np.zeros(nx)
     x[0], x[1] = z0, v0
-    ks = np.zeros((4, nx))
-    xs = np.zeros(nx)
-    cs = (0.0, 0.5, 0.5, 1.0)
-    offs = (0, 1, 1, 2)
+    xs = np.zeros(nx + 1)  # one zero pad: the upper diagonal's last term reads xs[nx]
+    k = np.zeros(nx)
+    acc = np.zeros(nx)
     a, fp, fh, fv = _accel(z0, v0, f_half[0], 0.0, m_inv, k_hs, tab_z0, tab_dz, tab_f, k_pto, b_pto, f_max, c_drag, b_lin)
     _record(out, 0, z0, v0, a, fp, 0.0, fh, fv)
     for n in range(n_steps):
+        for j in range(nx):
+            xs[j] = x[j]
+            acc[j] = 0.0
         for st in range(4):
-            for j in range(nx):
-                xs[j] = x[j] + (cs[st] * dt * ks[st - 1, j] if st > 0 else 0.0)
             fr = 0.0
             for j in range(nr):
                 fr -= cr[j] * xs[2 + j]
-            a, fp, fh, fv = _accel(xs[0], xs[1], f_half[2 * n + offs[st]], fr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
+            off = 0 if st == 0 else (2 if st == 3 else 1)
+            a, fp, fh, fv = _accel(xs[0], xs[1], f_half[2 * n + off], fr, m_inv, k_hs, tab_z0, tab_dz, tab_f,
                                    k_pto, b_pto, f_max, c_drag, b_lin)
-            ks[st, 0] = xs[1]
-            ks[st, 1] = a
-            for i in range(nr):
-                acc = br[i] * xs[1]
-                for j in range(nr):
-                    acc += ar[i, j] * xs[2 + j]
-                ks[st, 2 + i] = acc
+            k[0] = xs[1]
+            k[1] = a
+            for i in range(nr):  # dl[0] = du[nr-1] = 0
+                k[2 + i] = d0[i] * xs[2 + i] + dl[i] * xs[1 + i] + du[i] * xs[3 + i] + br[i] * xs[1]
+            wgt = 1.0 if (st == 0 or st == 3) else 2.0
+            step = 0.5 * dt if st < 2 else dt
+            for j in range(nx):
+                acc[j] += wgt * k[j]
+                xs[j] = x[j] + step * k[j]
         for j in range(nx):
-            x[j] += dt / 6.0 * (ks[0, j] + 2.0 * ks[1, j] + 2.0 * ks[2, j] + ks[3, j])
+            x[j] += dt / 6.0 * acc[j]
         fr = 0.0
         for j in range(nr):
             fr -= cr[j] * x[2 + j]
@@ -475,23 +506,38 @@ def _run_convolution(n_steps, dt, z0, v0, f_half, k_half, n_mem, m_inv, k_hs, ta
     return n_steps
 
 
+@njit(cache=True)
+def _cosines_block(out, j0, j1, h, omega, amp_re, amp_im):
+    """out[j] += Re sum_n amp_n exp(i omega_n j h) for j0 <= j < j1, by phasor rotation."""
+    for c in range(omega.size):
+        t0 = j0 * h
+        cw, sw = math.cos(omega[c] * t0), math.sin(omega[c] * t0)
+        pr = amp_re[c] * cw - amp_im[c] * sw
+        pi_ = amp_re[c] * sw + amp_im[c] * cw
+        rr, ri = math.cos(omega[c] * h), math.sin(omega[c] * h)
+        for j in range(j0, j1):
+            out[j] += pr
+            pr, pi_ = pr * rr - pi_ * ri, pr * ri + pi_ * rr
+
+
 @njit(cache=True, parallel=True)
-def _sum_of_cosines(n_t, h, omega, amp_re, amp_im):
-    """Re sum_n amp_n exp(i omega_n t_j), t_j = j*h: per-block phasor rotation (2 flops/term)."""
-    out = np.zeros(n_t)
-    n_blocks = 64
-    size = (n_t + n_blocks - 1) // n_blocks
+def _cosines_parallel(out, h, omega, amp_re, amp_im, n_blocks):
+    size = (out.size + n_blocks - 1) // n_blocks
     for blk in prange(n_blocks):
-        j0 = blk * size
-        j1 = min(n_t, j0 + size)
-        for c in range(omega.size):
-            t0 = j0 * h
-            pr = amp_re[c] * math.cos(omega[c] * t0) - amp_im[c] * math.sin(omega[c] * t0)
-            pi_ = amp_re[c] * math.sin(omega[c] * t0) + amp_im[c] * math.cos(omega[c] * t0)
-            rr, ri = math.cos(omega[c] * h), math.sin(omega[c] * h)
-            for j in range(j0, j1):
-                out[j] += pr
-                pr, pi_ = pr * rr - pi_ * ri, pr * ri + pi_ * rr
+        _cosines_block(out, blk * size, min(out.size, (blk + 1) * size), h, omega, amp_re, amp_im)
+
+
+def _sum_of_cosines(n_t, h, omega, amp_re, amp_im):
+    """Re sum_n amp_n exp(i omega_n t_j), t_j = j*h (2 flops per term and sample); blocks
+    restart from exact phases every 4096 samples, threads only for large sums."""
+    out = np.zeros(n_t)
+    n_blocks = max(1, -(-n_t // 4096))
+    if omega.size * n_t > 4_000_000:
+        _cosines_parallel(out, h, omega, amp_re, amp_im, n_blocks)
+    else:
+        size = -(-n_t // n_blocks)
+        for blk in range(n_blocks):
+            _cosines_block(out, blk * size, min(n_t, (blk + 1) * size), h, omega, amp_re, amp_im)
     return out
 
 
