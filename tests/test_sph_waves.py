@@ -192,21 +192,24 @@ def test_beach_layers_and_ghosts():
 # -- a short, coarse flume run ----------------------------------------------------------------
 
 def test_coarse_flume_generates_target_wave(one_thread):
-    """Shallow flume (h = 0.4 m, kh = 0.68) at dp = h/10, 6 s: the paddle follows the
-    transfer function and the wave one wavelength away has the target height within 25 %
-    at this coarse resolution (H = 1.5 dp); the flume keeps its water."""
+    """Shallow flume (h = 0.3 m, kh = 0.78) at dp = h/10 with beach and damping, 4.8 s: the
+    paddle follows the transfer function, and one wavelength away the fully developed
+    wave has the target height within 20 % at this coarse resolution (H = 1.5 dp;
+    measured 0.0447 m in period 3 and 0.0412 m in period 4 with a reflecting wall); the
+    water level stays put."""
     from wectool.sph.flume import flume
     from wectool.sph.settings import Settings
 
-    wave = RegularWave(0.06, 2.0, depth=0.4)
-    fl = flume(wave, 0.04, ramp=2.0, absorb=True, settings=Settings(dim=2, integrator="verlet"))
+    wave = RegularWave(0.045, 1.5, depth=0.3)
+    L = wave.length
+    fl = flume(wave, 0.03, toe=1.5 * L, probe_x=[L], ramp=1.5, absorb=False,
+               settings=Settings(dim=2, integrator="verlet"))
     fl.piston.record = True
-    rec = fl.run(6.0, every=0.02)
+    rec = fl.run(4.8, every=0.02)
     hist = np.array(fl.piston.history)
-    late = hist[:, 0] > 3.0
+    late = hist[:, 0] > 1.5
     stroke = 0.5 * (hist[late, 1].max() - hist[late, 1].min())
-    assert stroke == pytest.approx(0.5 * 0.06 * stroke_ratio(wave.k * 0.4), rel=0.1)
-    arrive = fl.layout["wavelength"] / 1.6 + 2.0  # ramp + travel at ~Cg
-    a = fl.analyse(rec, arrive, arrive + wave.period * 1.0)
-    assert a["height_wg1"] == pytest.approx(0.06, rel=0.25)
-    assert abs(np.nanmean(rec["wg1"])) < 0.01
+    assert stroke == pytest.approx(0.5 * 0.045 * stroke_ratio(wave.k * 0.3), rel=1e-3)
+    a = fl.analyse(rec, 4.8 - wave.period, 4.8)
+    assert a["height_wg1"] == pytest.approx(0.045, rel=0.2)
+    assert abs(np.nanmean(rec["wg1"])) < 0.005

@@ -13,7 +13,7 @@ come from a first-order corrected SPH interpolation over fluid particles j (V_j 
     [ sum V gradW      sum V gradW (x_j - x_g)^T ] [grad rho_g] = [ sum m gradW ]
 
 (4x4 in 3D, 3x3 in 2D), falling back to the Shepard value sum m W / sum V W when the
-matrix is near singular (|det| < 1e-3, too few fluid neighbours), and extrapolated back:
+matrix is near singular (|det| < 1e-5: too few fluid neighbours), and extrapolated back:
 rho_b = rho_g + (x_b - x_g).grad rho_g, again kept >= rho0. Boundary particles with no
 fluid within 2h keep their density; nobody sees them.
 
@@ -32,7 +32,7 @@ from .kernels import wendland, wendland_f
 from .neighbours import cell_of, strip
 from .physics import AD, FK, H, MASS, RHO0
 
-DET_MIN = 1e-3
+DET_MIN = 1e-5
 CHUNK = 256
 
 

@@ -14,7 +14,9 @@ prescribed motion, wavemakers, floating bodies and damping zones plug in.
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 
+import numba
 import numpy as np
 
 from .boundaries import mdbc_density
@@ -23,7 +25,7 @@ from .integrators import Symplectic, Verlet, cfl_dt
 from .neighbours import CellGrid, build, sort_particles
 from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
 from .physics import constants, interact, pressure, refresh_density
-from .settings import Settings
+from .settings import SERIAL_BELOW, Settings
 from .stability import check_fixed_dt, check_step
 
 
@@ -58,13 +60,18 @@ class Simulation:
         self.steps = self.evaluations = self.outside = 0
         self.forces = {}
         self.wall_time = 0.0
-        self._neighbour_cells()
-        self._evaluate()
+        with self._threads():
+            self._neighbour_cells()
+            self._evaluate()
 
     # -- the step, as named kernels -------------------------------------------------------
 
     def step(self) -> float:
         """Advance one time step; returns dt [s]."""
+        with self._threads():
+            return self._step()
+
+    def _step(self) -> float:
         t0 = time.perf_counter()
         self.dt = self._time_step()
         dt, p, rho0 = self.dt, self.particles, self.settings.rho0
@@ -84,6 +91,18 @@ class Simulation:
         self._evaluate()
         self.wall_time += time.perf_counter() - t0
         return dt
+
+    @contextmanager
+    def _threads(self):
+        """Small runs go serial: on 2 shared cores a parallel launch can cost milliseconds."""
+        n = self.settings.threads or (1 if self.particles.n < SERIAL_BELOW else None)
+        before = numba.get_num_threads()
+        if n:
+            numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+        try:
+            yield
+        finally:
+            numba.set_num_threads(before)
 
     def _neighbour_cells(self) -> None:
         p = self.particles

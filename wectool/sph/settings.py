@@ -16,6 +16,7 @@ from ..errors import SceneError, check_range
 from .kernels import smoothing_length
 
 WEC_COEFH = 1.2
+SERIAL_BELOW = 10_000  # below this many particles a parallel launch costs more than it saves
 DAMBREAK_COEFH = 1.0
 
 
@@ -42,6 +43,7 @@ class Settings:
     rho_bounds: tuple = (0.8, 1.2)  # allowed fluid density range, in units of rho0
     dt_collapse: float = 1e-3  # stop when dt falls below this fraction of the first dt
     cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
+    threads: int | None = None  # numba threads; None: 1 below SERIAL_BELOW particles, else all
 
     def __post_init__(self):
         if self.dim not in (2, 3):

@@ -1,0 +1,109 @@
+"""SPH building blocks against independent references: kernel integrals, neighbour search
+against brute force, mDBC first-order consistency, output files."""
+
+import math
+
+import h5py
+import numpy as np
+import pytest
+
+from wectool import sph
+from wectool.sph import boundaries, kernels, output
+from wectool.sph.neighbours import Periodic
+
+from sph_cases import tank_case
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_wendland_normalised_and_gradient(dim):
+    h = 0.1
+    ad = kernels.alpha_d(h, dim)
+    r = np.linspace(0, 2 * h, 20001)
+    w = np.array([kernels.wendland(x / h, ad) for x in r])
+    shell = 2 * np.pi * r if dim == 2 else 4 * np.pi * r**2
+    assert np.trapezoid(w * shell, r) == pytest.approx(1.0, rel=1e-6)
+    fk = -5 * ad / h**2
+    f = np.array([kernels.wendland_f(x / h, fk) for x in r])
+    assert np.allclose(f[1:-1] * r[1:-1], np.gradient(w, r)[1:-1], atol=1e-3 * ad / h)
+
+
+def _brute_kernel_sum(points, pos, h, ad, vol, shifts):
+    s = np.zeros(len(points))
+    for sh in shifts:
+        d = np.linalg.norm(points[:, None, :] - (pos + sh)[None, :, :], axis=2)
+        q = d / h
+        s += (vol * np.where(q < 2, ad * (1 - q / 2) ** 4 * (2 * q + 1), 0.0)).sum(axis=1)
+    return s
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_cell_list_matches_brute_force(periodic):
+    """Kernel sums at random points over disordered fluid: cell list == all pairs,
+    periodic images included."""
+    dp, length = 0.02, 0.3
+    case, s = tank_case(2, dp, length, 0.2)
+    rng = np.random.default_rng(1)
+    pts, vel, surf = case.fluid[0]
+    case.fluid[0] = (pts + rng.uniform(-0.3, 0.3, pts.shape) * dp * [1, 0, 1], vel, None)
+    planes = [Periodic(0, 0.0, length)] if periodic else []
+    if periodic:
+        case.groups["tank"] = tuple(a[case.groups["tank"][0][:, 2] < 0] for a in case.groups["tank"])
+    sim = sph.Simulation(case, s, periodic=planes)
+    p = sim.particles
+    probe = np.column_stack([rng.uniform(0, length, 200), np.zeros(200), rng.uniform(0, 0.25, 200)])
+    got = output._kernel_sums(sim, probe)[:, 0]
+    fluid = p.pos[:, p.fluid].T
+    shifts = [np.zeros(3)] + ([np.array([length, 0, 0]), np.array([-length, 0, 0])] if periodic else [])
+    want = _brute_kernel_sum(probe, fluid, s.h, kernels.alpha_d(s.h, 2), p.mass / p.rho[p.fluid],
+                             shifts)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_mdbc_reproduces_linear_density(dim):
+    """First-order corrected ghost interpolation: a linear density field is extrapolated
+    to the boundary particles exactly (to round-off), walls, floor and corners alike."""
+    dp = 0.05 if dim == 3 else 0.02
+    case, s = tank_case(dim, dp, 0.5 if dim == 3 else 0.4, 0.3)
+    sim = sph.Simulation(case, s)
+    p, nl = sim.particles, sim.neighbours
+    grad = np.array([3.0, 2.0 if dim == 3 else 0.0, -5.0])
+    p.rho[:] = 1000.0 + grad @ p.pos
+    boundaries.mdbc_density(p.pos, p.ghost, np.ones(p.nb, bool), p.nb, nl.pos, nl.rho, nl.start,
+                            *sim.grid.args(), sim.cst, dim, p.rho)
+    b = slice(0, p.nb)
+    ghost = p.pos[:, b] + p.ghost[:, b]
+    near = (ghost[2] < 0.15) & np.all(ghost >= -1e-9, axis=0)  # ghost inside the fluid block
+    want = np.maximum(1000.0 + grad @ p.pos[:, b], 1000.0)
+    assert near.sum() > 50
+    np.testing.assert_allclose(p.rho[b][near], want[near], rtol=0, atol=1e-6)
+
+
+def test_time_series_and_snapshots(tmp_path):
+    case, s = tank_case(2, 0.04, 0.4, 0.2)
+    probes = [sph.Probe("p", "pressure", (0.2, 0, 0.05)), sph.Probe("eta", "elevation", (0.2, 0, 0)),
+              sph.Probe("u", "velocity", (0.2, 0, 0.1))]
+    sim = sph.Simulation(case, s, probes=probes)
+    sim.run(0.05, output=tmp_path / "ts.h5", every=0.01, snapshots=tmp_path / "snap",
+            snapshot_every=0.025, progress=False)
+    with h5py.File(tmp_path / "ts.h5") as f:
+        assert f["time"].shape[0] == f["p"].shape[0] >= 5
+        assert f["u"].shape[1] == 3 and f["force/tank"].shape[1] == 3
+        assert np.all(np.isfinite(f["p"][:])) and abs(f["eta"][-1, 0] - 0.2) < 0.02
+        # the floor carries the water's weight
+        assert f["force/tank"][-1, 2] == pytest.approx(-1000 * 9.81 * 0.4 * 0.2, rel=0.03)
+    with h5py.File(tmp_path / "snap.h5") as f:
+        assert len(f) >= 2 and f["snap_00000/pos"].shape == (sim.particles.n, 3)
+    import meshio
+
+    m = meshio.read(tmp_path / "snap_0001.vtu")
+    assert m.points.shape[0] == sim.particles.n and "pressure" in m.point_data
+
+
+def test_settings_errors():
+    from wectool.errors import SceneError
+
+    with pytest.raises(SceneError, match="sph.boundary"):
+        sph.Settings(boundary="free")
+    with pytest.raises(SceneError, match="sph.dim"):
+        sph.Settings(dim=4)

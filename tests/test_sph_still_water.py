@@ -1,0 +1,58 @@
+"""Still water with mDBC walls: hydrostatic pressure, rest, exact mass, flat surface."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wectool import sph
+
+from sph_cases import speeds, tank_case
+
+
+def settle(dim, dp, length, depth, t_end, **kw):
+    case, s = tank_case(dim, dp, length, depth, **kw)
+    w = 0.0 if dim == 2 else length / 2
+    zs = np.array([0.1, 0.3, 0.5, 0.7]) * depth
+    xs = np.linspace(0.25, 0.75, 3) * length
+    probes = [sph.Probe(f"p{k}", "pressure", (length / 2, w, z)) for k, z in enumerate(zs)]
+    probes += [sph.Probe(f"eta{k}", "elevation", (x, w, 0)) for k, x in enumerate(xs)]
+    sim = sph.Simulation(case, s, probes=probes)
+    mass0, n0 = sim.particles.mass * sim.particles.nf, sim.particles.nf
+    sim.run(t_end - 0.25, progress=False)
+    rows, vmax = [], []
+
+    def record(sim):
+        rows.append(sim.sample())
+        vmax.append(speeds(sim).max())
+
+    sim.run(t_end, progress=False, callback=record)  # the last 0.25 s: average out sound waves
+    mean = {k: np.mean([r[k] for r in rows], axis=0) for k in rows[0]}
+    eta = np.array([mean[f"eta{k}"][0] for k in range(len(xs))])
+    surface = eta.mean()
+    p_err = [mean[f"p{k}"][0] / (s.rho0 * s.gravity * (surface - z)) - 1 for k, z in enumerate(zs)]
+    return dict(p_err=np.array(p_err), vmax=max(vmax) / math.sqrt(s.gravity * depth),
+                eta=eta, depth=depth, dp=dp, n=(n0, sim.particles.nf),
+                mass=(mass0, sim.particles.mass * sim.particles.nf))
+
+
+def check(r):
+    assert np.all(np.abs(r["p_err"]) < 0.02), r["p_err"]
+    assert r["vmax"] < 0.01, r["vmax"]
+    assert r["n"][0] == r["n"][1] and r["mass"][0] == r["mass"][1]  # no particle lost: exact
+    assert np.ptp(r["eta"]) < r["dp"] / 2, r["eta"]
+    assert abs(r["eta"].mean() - r["depth"]) < r["dp"] / 2
+
+
+def test_still_water_2d_small():
+    check(settle(2, 0.02, 0.4, 0.3, 4.0))
+
+
+@pytest.mark.slow
+def test_still_water_2d_1m_5s():
+    check(settle(2, 0.025, 1.0, 1.0, 5.0))
+
+
+@pytest.mark.slow
+def test_still_water_3d():
+    check(settle(3, 0.03, 0.4, 0.3, 3.0))

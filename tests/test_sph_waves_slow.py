@@ -1,0 +1,95 @@
+"""Long SPH wave checks (slow): the study's regular waves in a 2D flume at 2 m depth, and
+active absorption of a wave reflected back to the paddle.
+
+The flume resolution comes from WECTOOL_FLUME_DP [m] (default 0.03; the study used 0.01 in
+2D and 0.02 in 3D): on the shared 2-core machine a 16 s flume run costs about
+(fluid area / dp^2) * (16 s / dt) particle-steps at ~0.5-1 million per second.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import numba
+import numpy as np
+import pytest
+
+from wectool.sph.flume import flume
+from wectool.sph.settings import Settings
+from wectool.sph.wavemaker import Components
+from wectool.waves import RegularWave, group_velocity
+
+pytestmark = pytest.mark.slow
+
+FLUME_DP = float(os.environ.get("WECTOOL_FLUME_DP", "0.03"))
+
+
+@pytest.fixture
+def threads():
+    """WECTOOL_SPH_THREADS (default 1: on a loaded machine the OpenMP launch overhead
+    dominates small 2D cases)."""
+    n = numba.get_num_threads()
+    numba.set_num_threads(min(n, int(os.environ.get("WECTOOL_SPH_THREADS", "1"))))
+    yield
+    numba.set_num_threads(n)
+
+
+@pytest.mark.parametrize("height, period", [(0.09, 1.54), (0.11, 1.58)])
+def test_study_waves_in_flume(threads, height, period):
+    """Target height within 5 % one wavelength from the paddle (incident height from the
+    two-probe separation), reflection below 10 % with beach, damping and AWAS on."""
+    wave = RegularWave(height, period, depth=2.0)
+    fl = flume(wave, FLUME_DP, absorb=True, settings=Settings(dim=2, integrator="verlet"))
+    L, T = fl.layout["wavelength"], fl.layout["period"]
+    cg = float(group_velocity(wave.omega, 2.0))
+    # the wave reflected from the damping zone (~half its length in) is back at the probes
+    t_refl = fl.piston.ramp + (2 * fl.layout["x_toe"] + L - fl.layout["probe_x"][0]) / cg
+    t_end = t_refl + 3 * T
+    t0 = time.perf_counter()
+    rec = fl.run(t_end, every=0.02)
+    wall = time.perf_counter() - t0
+    sim = rec["sim"]
+    a = fl.analyse(rec, t_end - 3 * T, t_end)
+    print(f"\nflume H={height} T={period} dp={fl.layout['dp']:.4f} n={sim.particles.n} "
+          f"steps={sim.steps} t_end={t_end:.1f}s wall={wall:.0f}s "
+          f"rate={sim.steps * sim.particles.n / wall:.3g} particle-steps/s")
+    print("  " + " ".join(f"{k}={v:.4f}" for k, v in a.items()))
+    assert a["height_incident"] == pytest.approx(height, rel=0.05)
+    assert a["kr_two"] < 0.10
+
+
+def _pulse_run(absorb: bool):
+    """N-wave pulse in a 4 m flume (h = 0.4 m) closed by a wall; probe at mid-flume."""
+    depth, tau, t0, eta_max = 0.4, 0.4, 1.2, 0.03
+    t = np.arange(0.0, 40.0, 0.01)
+    x = (t - t0) / tau
+    eta = eta_max / 0.42888 * x * np.exp(-x * x)
+    comp = Components.from_signal(t, eta, depth, omega_max=15.0)
+    fl = flume(comp, 0.025, end="wall", toe=4.0, probe_x=[2.0], ramp=0.0, absorb=absorb,
+               settings=Settings(dim=2, integrator="verlet"))
+    rec = fl.run(8.6, every=0.02)
+    return rec, float(group_velocity(math.sqrt(2) / tau, depth))
+
+
+def test_awas_absorbs_wave_reflected_to_paddle(threads):
+    """A pulse goes to the wall and back: without absorption the paddle reflects it
+    again, with AWAS it is absorbed. The paddle's reflection coefficient is the rms
+    elevation of the third passage at the probe over that of the second."""
+    kr = {}
+    for absorb in (False, True):
+        rec, cg = _pulse_run(absorb)
+        t, e = rec["t"], rec["wg1"] - rec["wg1"][0]
+        c1, c2, c3 = 1.2 + 2.0 / cg, 1.2 + 6.0 / cg, 1.2 + 10.0 / cg
+        half = 0.5 * (c2 - c1)
+
+        def rms(c):
+            s = (t > c - half) & (t < c + half)
+            return math.sqrt(np.mean(e[s] ** 2))
+
+        kr[absorb] = rms(c3) / rms(c2)
+        print(f"\nAWAS={absorb}: rms passes {rms(c1):.4f} {rms(c2):.4f} {rms(c3):.4f} m, "
+              f"paddle Kr = {kr[absorb]:.3f}")
+    assert kr[True] < 0.5 * kr[False]
+    assert kr[True] < 0.35
