@@ -9,7 +9,7 @@ from conftest import A_INF, analytic_hydro, analytic_irf, analytic_k
 from wectool.control import MonochromaticForce, PIController
 from wectool.errors import InstabilityError
 from wectool.metrics import harmonic_fit, index_of_agreement
-from wectool.model import FrequencyModel
+from wectool.model import Correction, FrequencyModel
 from wectool.timedomain import Cummins, added_mass_inf, fit_radiation, radiation_irf
 from wectool.waves import IrregularWave
 
@@ -125,3 +125,19 @@ def test_closed_loop_lti_matches_frequency_model(wavebot_device, analytic_wavebo
     h = np.array([sys(1j * wi) for wi in w])  # (n, 2 outputs, 1 input): F -> (z, v)
     v_lti = h[:, 1, 0]
     assert np.allclose(v_lti, 1.0 / model.impedance(w, include_pto=True), rtol=0.01)
+
+
+def test_quadratic_drag_matches_describing_function(wavebot_device, wavebot_hydro):
+    """-0.5 rho Cd A_p |v| v in the time domain against the frequency model's describing
+    function b_eq = (8/(3 pi)) 0.5 rho Cd A_p |v| (Cd = 2, b_f = 100 N s/m, Case130 force):
+    fundamental amplitude within 1 %, dissipated power within 1 %; the drag cuts the motion
+    by a third, so the check is not trivial."""
+    corr = Correction(b_f=100.0, cd=2.0)
+    fd = FrequencyModel(wavebot_device, wavebot_hydro, correction=corr).response_to_force(800.0, CASE130.omega)
+    free = FrequencyModel(wavebot_device, wavebot_hydro).response_to_force(800.0, CASE130.omega)
+    ts = Cummins(wavebot_device, wavebot_hydro, correction=corr).run(100.0, 0.01, CASE130)
+    last = _last_periods(ts, 0.6)
+    amp = harmonic_fit(ts.t[last], ts.z[last], 0.6)
+    assert abs(amp) == pytest.approx(abs(fd.z), rel=0.01)
+    assert -np.mean(ts.f_visc[last] * ts.v[last]) == pytest.approx(0.5 * (fd.b_eq + 100.0) * abs(fd.v) ** 2, rel=0.01)
+    assert abs(fd.z) < 0.75 * abs(free.z)

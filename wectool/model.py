@@ -6,7 +6,9 @@ SI units, z up, complex amplitudes of exp(+i*omega*t) (DESIGN.md). Heave only:
 
 The PI PTO ``F_pto = k_pto*z + b_pto*v`` is the impedance Z_pto = -b_pto + i*k_pto/w on the
 velocity (``PIController.impedance``), so the closed loop is ``(Zi + Z_pto) v = F_exc`` and the
-mean absorbed power is ``P = -0.5*Re(F_pto*conj(v)) = -0.5*b_pto*|v|^2``.
+mean absorbed power is ``P = -0.5*Re(F_pto*conj(v)) = -0.5*b_pto*|v|^2``. The PTO's
+``max_force`` saturation is a time-domain effect: the Cummins solver applies it, this model
+does not.
 
 Hydrodynamic coefficients A(w), B(w), X(w) are interpolated from the HydroData with a cubic
 spline (scipy ``CubicSpline``, not-a-knot) in omega, or linearly (``interpolation="linear"``);
