@@ -187,33 +187,33 @@ def _singular(X, Y, ej0, ej1):
 @njit(cache=False, parallel=True)
 def _build_table(xs, ys, glx, glw):
     nx, ny = xs.shape[0], ys.shape[0]
-    T = np.empty((4, nx, ny))
+    T = np.empty((nx, ny, 4))
     for i in prange(nx):
         for j in range(ny):
             X, Y = xs[i], ys[j]
             ej0 = math.exp(Y) * _j0(X, 0)
             ej1 = math.exp(Y) * _j1(X, 0)
-            T[2, i, j] = ej0
-            T[3, i, j] = ej1
+            T[i, j, 2] = ej0
+            T[i, j, 3] = ej1
             if X == 0.0 and Y == 0.0:
-                T[0, i, j] = math.log(2.0) - EULER
-                T[1, i, j] = 0.0  # never used at rho = 0 exactly
+                T[i, j, 0] = math.log(2.0) - EULER
+                T[i, j, 1] = 0.0  # never used at rho = 0 exactly
                 continue
             w0, w0x = _w0_reference(X, Y, glx, glw)
             s, sx = _singular(X, Y, ej0, ej1)
-            T[0, i, j] = w0 + s
-            T[1, i, j] = w0x + sx
+            T[i, j, 0] = w0 + s
+            T[i, j, 1] = w0x + sx
     return T
 
 
 def _cache_path() -> Path:
     base = os.environ.get("WECTOOL_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "wectool")
-    return Path(base) / f"green_deep_r{TABLE_RHO:g}_h{TABLE_STEP:g}_v1.npz"
+    return Path(base) / f"green_deep_r{TABLE_RHO:g}_h{TABLE_STEP:g}_v2.npz"
 
 
 def deep_table():
-    """T[4, n, n]: regular parts of W0 and dW0/dX, exp(Y) J0(X) and exp(Y) J1(X) on the
-    uniform grid X = i*TABLE_STEP, Y = -j*TABLE_STEP.
+    """T[n, n, 4]: regular parts of W0 and dW0/dX, exp(Y) J0(X) and exp(Y) J1(X) on the
+    uniform grid X = i*TABLE_STEP, Y = -j*TABLE_STEP (interleaved for cache locality).
 
     Built once (about a second on two cores) and cached under ~/.cache/wectool
     (WECTOOL_CACHE overrides)."""
@@ -251,7 +251,7 @@ def _cubic_weights(t):
 
 @njit(cache=True)
 def _interp4(T, fx, fy):
-    """Bicubic Lagrange interpolation of the 4 tables T[:, i, j] at fractional grid indices
+    """Bicubic Lagrange interpolation of the 4 tables T[i, j, :] at fractional grid indices
     (fx, fy); in the first cell the stencil is shifted inward (one-sided)."""
     ix = int(fx)
     iy = int(fy)
@@ -259,27 +259,29 @@ def _interp4(T, fx, fy):
         ix = 1
     if iy < 1:
         iy = 1
-    wx = _cubic_weights(fx - ix)
-    wy = _cubic_weights(fy - iy)
-    out = np.zeros(4)
-    for t in range(4):
-        s = 0.0
-        for a in range(4):
-            row = 0.0
-            for b in range(4):
-                row += wy[b] * T[t, ix - 1 + a, iy - 1 + b]
-            s += wx[a] * row
-        out[t] = s
-    return out
+    wx0, wx1, wx2, wx3 = _cubic_weights(fx - ix)
+    wy0, wy1, wy2, wy3 = _cubic_weights(fy - iy)
+    r0 = r1 = r2 = r3 = 0.0
+    for a in range(4):
+        wa = wx0 if a == 0 else (wx1 if a == 1 else (wx2 if a == 2 else wx3))
+        i = ix - 1 + a
+        for b in range(4):
+            w = wa * (wy0 if b == 0 else (wy1 if b == 1 else (wy2 if b == 2 else wy3)))
+            j = iy - 1 + b
+            r0 += w * T[i, j, 0]
+            r1 += w * T[i, j, 1]
+            r2 += w * T[i, j, 2]
+            r3 += w * T[i, j, 3]
+    return r0, r1, r2, r3
 
 
 @njit(cache=True)
 def deep_w0(X, Y, T):
     """(W0, dW0/dX, exp(Y) J0(X), exp(Y) J1(X)) at X >= 0, Y <= 0 (not both 0)."""
     if X < TABLE_RHO and Y > -TABLE_RHO:
-        v = _interp4(T, X / TABLE_STEP, -Y / TABLE_STEP)
-        s, sx = _singular(X, Y, v[2], v[3])
-        return v[0] - s, v[1] - sx, v[2], v[3]
+        a, b, ej0, ej1 = _interp4(T, X / TABLE_STEP, -Y / TABLE_STEP)
+        s, sx = _singular(X, Y, ej0, ej1)
+        return a - s, b - sx, ej0, ej1
     rho = math.sqrt(X * X + Y * Y)
     # asymptotic expansion: -pi e^Y Y0(X) - sum_n n! P_n(mu)/rho^(n+1), mu = -Y/rho
     ey = math.exp(Y)
@@ -323,13 +325,21 @@ def deep_wave(R, v, K, T):
 # Finite depth
 # --------------------------------------------------------------------------------------
 N_EXP = 28
+# dimensionless fit grid kappa = k h and exponents b_j / h (depth independent)
+_KAPPA = np.concatenate([np.geomspace(1e-5, 1e-1, 60), np.linspace(0.1, 20.0, 400)[1:],
+                         np.geomspace(20.0, 5e3, 200)[1:]])
+_BT = np.geomspace(2e-4, 30.0, N_EXP)
+_FIT_W = 1.0 / np.sqrt(1.0 + (_KAPPA / 20.0) ** 2)  # uniform up to kh = 20, then ~ dk/k
+_FIT_PINV = np.linalg.pinv(np.exp(-np.outer(_KAPPA, _BT)) * _FIT_W[:, None], rcond=1e-13)
 
 
 def finite_depth_fit(omega: float, depth: float, g: float = 9.81):
     """Coefficients of the finite-depth decomposition for one frequency.
 
     Returns (m0, c, beta, a[N_EXP], b[N_EXP]) with P(k) ~ c/(k - m0)
-    + (2 nu - c)(1 - exp(-beta k))/k + sum_j a_j exp(-b_j k) (see the module docstring).
+    + (2 nu - c)(1 - exp(-beta k))/k + sum_j a_j exp(-b_j k) (see the module docstring);
+    beta = h and b_j = h * _BT[j] depend on the depth only, so basis integrals can be reused
+    across frequencies. The weighted least-squares fit uses a fixed pseudo-inverse.
     """
     from ..waves import wavenumber
 
@@ -338,64 +348,99 @@ def finite_depth_fit(omega: float, depth: float, g: float = 9.81):
     m0 = float(wavenumber(omega, h, g))
     c = (m0 + nu) ** 2 / (2 * nu + 2 * h * (m0**2 - nu**2))
     beta = h
-    kap = np.concatenate([np.geomspace(1e-5, 1e-1, 60), np.linspace(0.1, 20.0, 400)[1:],
-                          np.geomspace(20.0, 5e3, 200)[1:]])
-    k = kap / h
-    k = k[np.abs(k - m0) > 1e-3 * max(m0, 1.0 / h)]
+    k = _KAPPA / h
+    close = np.abs(k - m0) < 1e-6 * m0
+    k = np.where(close, k + 2e-6 * m0, k)  # Q is smooth: a tiny shift avoids 0/0 at the pole
     e2 = np.exp(-2 * k * h)
     D = (k - nu) - (k + nu) * e2
     P = (2 * nu + (k + nu) * e2) / D
     Q = P - c / (k - m0) - (2 * nu - c) * (-np.expm1(-beta * k)) / k
-    bt = np.geomspace(2e-4, 30.0, N_EXP) * h
-    M = np.exp(-np.outer(k, bt))
-    # weight: uniform in k up to 20/h, then decreasing as the error integral dk allows
-    w = 1.0 / np.sqrt(1.0 + (k * h / 20.0) ** 2)
-    a = np.linalg.lstsq(M * w[:, None], Q * w, rcond=1e-13)[0]
-    return m0, c, beta, a, bt
+    a = _FIT_PINV @ (Q * _FIT_W)
+    return m0, c, beta, a, _BT * h
 
 
 @njit(cache=True)
-def finite_wave(R, z, zeta, h, m0, c, nu, beta, a, b, T):
-    """Finite-depth wave part of G (everything except the six Rankine terms 1/r, 1/r2 and
-    1/r_i, which the caller integrates exactly) and its R- and z-derivatives."""
+def _image_heights(z, zeta, h, i):
+    """v_i and dv_i/dz of the four finite-depth image terms."""
+    if i == 0:
+        return z + zeta, 1.0
+    if i == 1:
+        return -z - zeta - 4.0 * h, -1.0
+    if i == 2:
+        return z - zeta - 2.0 * h, 1.0
+    return zeta - z - 2.0 * h, -1.0
+
+
+@njit(cache=True)
+def finite_pole(R, z, zeta, h, m0, c, T):
+    """Pole part sum_i c [W0(m0 R, m0 v_i) - i pi e^{m0 v_i} J0(m0 R)] and its R- and
+    z-derivatives (frequency dependent)."""
     g = 0j
     gr = 0j
     gz = 0j
+    fac = c / (2.0 * m0)
     for i in range(4):
-        if i == 0:
-            v = z + zeta
-            sg = 1.0
-        elif i == 1:
-            v = -z - zeta - 4.0 * h
-            sg = -1.0
-        elif i == 2:
-            v = z - zeta - 2.0 * h
-            sg = 1.0
-        else:
-            v = zeta - z - 2.0 * h
-            sg = -1.0
-        # pole part c * [W0(m0 R, m0 v) - i pi e^{m0 v} J0(m0 R)]
+        v, sg = _image_heights(z, zeta, h, i)
         w, wr = deep_wave(R, v, m0, T)  # = 2 m0 [...]
-        fac = c / (2.0 * m0)
-        rv = math.sqrt(R * R + v * v)
         g += fac * w
         gr += fac * wr
-        gz += sg * fac * (m0 * w + 2.0 * m0 / rv)
-        # (2 nu - c) log((beta - v + r_b)/(-v + r_v)), r_b = |(R, beta - v)|
+        gz += sg * fac * (m0 * w + 2.0 * m0 / math.sqrt(R * R + v * v))
+    return g, gr, gz
+
+
+@njit(cache=True)
+def finite_basis(R, z, zeta, h, beta, b, out):
+    """Frequency-independent basis terms of the finite-depth wave part, summed over the
+    four image heights: out[0] = log((beta - v + r_b)/(-v + r_v)) (coefficient 2nu - c),
+    out[1 + j] = 1/|(R, v - b_j)| (coefficient a_j); out[:, 0:3] = value, d/dR, d/dz."""
+    for k in range(out.shape[0]):
+        out[k, 0] = 0.0
+        out[k, 1] = 0.0
+        out[k, 2] = 0.0
+    for i in range(4):
+        v, sg = _image_heights(z, zeta, h, i)
+        rv = math.sqrt(R * R + v * v)
         rb = math.sqrt(R * R + (beta - v) ** 2)
-        d2 = 2.0 * nu - c
-        g += d2 * math.log((beta - v + rb) / (-v + rv))
-        gr += d2 * (R / (rb * (beta - v + rb)) - R / (rv * (-v + rv)))
-        gz += sg * d2 * (-1.0 / rb + 1.0 / rv)
-        # exponential fit: sum_j a_j / |(R, v - b_j)|
-        for j in range(a.shape[0]):
+        out[0, 0] += math.log((beta - v + rb) / (-v + rv))
+        out[0, 1] += R / (rb * (beta - v + rb)) - R / (rv * (-v + rv))
+        out[0, 2] += sg * (-1.0 / rb + 1.0 / rv)
+        for j in range(b.shape[0]):
             dv = v - b[j]
             r = math.sqrt(R * R + dv * dv)
             r3 = r * r * r
-            g += a[j] / r
-            gr -= a[j] * R / r3
-            gz -= sg * a[j] * dv / r3
-    return g, gr, gz
+            out[1 + j, 0] += 1.0 / r
+            out[1 + j, 1] -= R / r3
+            out[1 + j, 2] -= sg * dv / r3
+
+
+def finite_wave(R, z, zeta, depth, omega, g=9.81):
+    """Finite-depth wave part of G at one point pair (everything but 1/r, 1/r2 and the four
+    1/r_i), with its R- and z-derivatives: pole part + fitted basis."""
+    m0, c, beta, a, b = finite_depth_fit(omega, depth, g)
+    nu = omega**2 / g
+    gp, grp, gzp = finite_pole(R, z, zeta, depth, m0, c, deep_table())
+    out = np.zeros((1 + len(b), 3))
+    finite_basis(R, z, zeta, depth, beta, b, out)
+    coef = np.concatenate([[2 * nu - c], a])
+    return gp + coef @ out[:, 0], grp + coef @ out[:, 1], gzp + coef @ out[:, 2]
+
+
+def finite_depth_green(x, xi, depth, omega, g=9.81):
+    """Full finite-depth G(x, xi) (point values, for checks), exp(+i omega t)."""
+    R = math.hypot(x[0] - xi[0], x[1] - xi[1])
+    z, zeta, h = x[2], xi[2], depth
+    rank = 1 / math.hypot(R, z - zeta) + 1 / math.hypot(R, z + zeta + 2 * h)
+    rank += sum(1 / math.hypot(R, _image_heights(z, zeta, h, i)[0]) for i in range(4))
+    return rank + finite_wave(R, z, zeta, depth, omega, g)[0]
+
+
+def deep_green(x, xi, omega, g=9.81):
+    """Full infinite-depth G(x, xi) (point values, for checks), exp(+i omega t)."""
+    R = math.hypot(x[0] - xi[0], x[1] - xi[1])
+    K = omega**2 / g
+    r = math.hypot(R, x[2] - xi[2])
+    r1 = math.hypot(R, x[2] + xi[2])
+    return 1 / r + 1 / r1 + deep_wave(R, x[2] + xi[2], K, deep_table())[0]
 
 
 def john_series(R, z, zeta, omega, depth, g=9.81, n_terms=200):

@@ -166,8 +166,9 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
     ``panel_size`` [m] is the largest meridian panel length (default draft/12), refined to
     ``refine*panel_size`` toward the waterline and sharp corners (turn > 15 deg);
     ``n_theta`` sectors (default: azimuthal length about panel_size at the largest radius,
-    a multiple of 4, at least 16). ``lid``: an interior lid at z = -lid_depth on the
-    waterplane (default depth 1 % of the draft) for irregular-frequency removal.
+    a multiple of 4, at least 16). ``lid``: an interior lid on the waterplane for
+    irregular-frequency removal, at the first meridian node below the waterline
+    (``refine*panel_size`` deep) or at z = -lid_depth.
     """
     mer = _wetted_meridian(hull.profile)
     draft = -mer[:, 1].min()
@@ -184,16 +185,24 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
         raise SceneError("bem.n_theta", f"{n_theta!r}; must be an integer >= 3")
     n_theta = int(n_theta)
     nodes = _meridian_nodes(mer, panel_size, refine * panel_size)
+    if lid and lid_depth is not None:
+        if not 0 < lid_depth < -nodes[1, 1]:
+            raise SceneError("bem.lid_depth", f"{lid_depth:g} m; must be in (0, {-nodes[1, 1]:g}) m, "
+                             "above the first meridian node")
+        t = lid_depth / -nodes[1, 1]
+        nodes = np.insert(nodes, 1, nodes[0] + t * (nodes[1] - nodes[0]), axis=0)
     dth = 2 * math.pi / n_theta
     strip = []
     for (r1, z1), (r2, z2) in zip(nodes[:-1], nodes[1:]):
         strip.append([(r1, 0.0, z1), (r2, 0.0, z2), (r2, dth, z2), (r1, dth, z1)])
     n_body = len(strip)
-    r_wl = nodes[0, 0] if abs(nodes[0, 1]) < 1e-12 else 0.0
-    if lid and r_wl > 0:
-        zl = -(0.01 * draft if lid_depth is None else lid_depth)
-        nr = max(1, math.ceil(r_wl / panel_size))
-        rr = np.linspace(r_wl, 0.0, nr + 1)
+    if lid and abs(nodes[0, 1]) < 1e-12 and nodes[0, 0] > 0:
+        # the lid meets the hull at a meridian node (a clean edge junction: no collocation
+        # point lies on the lid's edge); the thin layer above it has its first sloshing
+        # resonance near K = 1/lid_depth, far above the frequencies of interest
+        zl, r_lid = nodes[1, 1], nodes[1, 0]
+        nr = max(1, math.ceil(r_lid / panel_size))
+        rr = np.linspace(r_lid, 0.0, nr + 1)
         for r1, r2 in zip(rr[:-1], rr[1:]):
             # normal down (into the body): order (r1, 0), (r2, 0), (r2, dth), (r1, dth)
             strip.append([(r1, 0.0, zl), (r2, 0.0, zl), (r2, dth, zl), (r1, dth, zl)])

@@ -42,32 +42,35 @@ NEAR_RANKINE = 10.0  # exact Rankine integrals within NEAR_RANKINE panel sizes (
 # frequency-independent Rankine blocks
 # --------------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def _rankine_block(fc, fn, verts, normals, cents, areas, sizes, a_img, b_img):
-    """int 1/|x' - xi| dS and its n_x-derivative for field points fc (normals fn) over all
-    panels, x' = (x, y, z - b) for a_img = +1 or (x, y, b - z) for a_img = -1."""
+def _rankine_block(fc, fn, verts, normals, cents, areas, sizes, imgs):
+    """sum_k sign_k int 1/|x'_k - xi| dS and its n_x-derivative, field points fc (normals fn)
+    over all panels; image k = (a, b, sign): x' = (x, y, z - b) for a = +1 or (x, y, b - z)
+    for a = -1. Exact integrals within NEAR_RANKINE panel sizes, centroid rule beyond."""
     M = fc.shape[0]
     P = verts.shape[0]
-    S = np.empty((M, P))
-    D = np.empty((M, P))
+    S = np.zeros((M, P))
+    D = np.zeros((M, P))
     for i in prange(M):
         xp = np.empty(3)
-        xp[0] = fc[i, 0]
-        xp[1] = fc[i, 1]
-        xp[2] = fc[i, 2] - b_img if a_img > 0 else b_img - fc[i, 2]
-        for p in range(P):
-            dx = xp[0] - cents[p, 0]
-            dy = xp[1] - cents[p, 1]
-            dz = xp[2] - cents[p, 2]
-            r = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if r < NEAR_RANKINE * sizes[p]:
-                phi, g = green.rankine_panel(xp, verts[p], normals[p])
-                gx, gy, gz = g[0], g[1], g[2]
-            else:
-                phi = areas[p] / r
-                f = -areas[p] / (r * r * r)
-                gx, gy, gz = f * dx, f * dy, f * dz
-            S[i, p] = phi
-            D[i, p] = fn[i, 0] * gx + fn[i, 1] * gy + a_img * fn[i, 2] * gz
+        for k in range(imgs.shape[0]):
+            a_img, b_img, sign = imgs[k, 0], imgs[k, 1], imgs[k, 2]
+            xp[0] = fc[i, 0]
+            xp[1] = fc[i, 1]
+            xp[2] = fc[i, 2] - b_img if a_img > 0 else b_img - fc[i, 2]
+            for p in range(P):
+                dx = xp[0] - cents[p, 0]
+                dy = xp[1] - cents[p, 1]
+                dz = xp[2] - cents[p, 2]
+                r = math.sqrt(dx * dx + dy * dy + dz * dz)
+                if r < NEAR_RANKINE * sizes[p]:
+                    phi, g = green.rankine_panel(xp, verts[p], normals[p])
+                    gx, gy, gz = g[0], g[1], g[2]
+                else:
+                    phi = areas[p] / r
+                    f = -areas[p] / (r * r * r)
+                    gx, gy, gz = f * dx, f * dy, f * dz
+                S[i, p] += sign * phi
+                D[i, p] += sign * (fn[i, 0] * gx + fn[i, 1] * gy + a_img * fn[i, 2] * gz)
     return S, D
 
 
@@ -81,7 +84,7 @@ def _images(depth: float, kind: str):
         return [(-1.0, 0.0, 1.0), (-1.0, -2 * h, 1.0), (-1.0, -4 * h, 1.0), (1.0, 2 * h, 1.0), (1.0, -2 * h, 1.0)]
     # infinite frequency, finite depth: phi = 0 on z = 0, d phi/dz = 0 on z = -h; period 4h
     out = [(-1.0, 0.0, -1.0)]
-    for n in range(-12, 13):
+    for n in range(-3, 4):  # image groups are quadrupoles: the tail beyond |n| = 3 is ~1e-5
         if n != 0:
             out.append((1.0, 4 * n * h, 1.0))
         out += [(-1.0, 4 * n * h - 2 * h, 1.0), (1.0, 4 * n * h - 2 * h, -1.0)]
@@ -94,17 +97,25 @@ def _images(depth: float, kind: str):
 # frequency-dependent wave blocks
 # --------------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, K, depth, m0, c, nu, beta, a, b, T):
-    """Wave part of G (and its n_x-derivative, less the 2K/r1 term for deep water) between
-    field points and panels: centroid rule far, 2x2 Gauss within NEAR panel sizes."""
+def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, K, depth, m0, c, T, S0, D0, S1, N, coef, ES, ED):
+    """S and D = -(S0, D0 + wave part)/(4 pi) between field points and panels; S0, D0 hold
+    the Rankine terms; the wave part by the centroid rule far, 2x2 Gauss within NEAR panel
+    sizes; deep water adds the exactly integrated 2K/r1 (S1 = int 1/r1) to the
+    z-derivative; finite depth adds sum_k coef[k] (ES, ED)[k] (the fitted basis terms).
+
+    With N > 1 sectors the strip is mirror-symmetric about its mid-plane, so sector d and
+    sector N - d give the same entries: only d <= N/2 is computed."""
     M = fc.shape[0]
     P = cents.shape[0]
+    Ms = P // N
     S = np.empty((M, P), dtype=np.complex128)
     D = np.empty((M, P), dtype=np.complex128)
+    f = -1.0 / (4.0 * math.pi)
     deep = math.isinf(depth)
+    nd = N // 2 + 1 if N > 1 else 1
     for i in prange(M):
         x, y, z = fc[i, 0], fc[i, 1], fc[i, 2]
-        for p in range(P):
+        for p in range(nd * Ms):
             dx = x - cents[p, 0]
             dy = y - cents[p, 1]
             dz = z - cents[p, 2]
@@ -125,12 +136,66 @@ def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, K, depth, m0, c, nu, beta
                     g, gr = green.deep_wave(R, z + qz, K, T)
                     gz = K * g
                 else:
-                    g, gr, gz = green.finite_wave(R, z, qz, depth, m0, c, nu, beta, a, b, T)
+                    g, gr, gz = green.finite_pole(R, z, qz, depth, m0, c, T)
                 s += w * g
                 d += w * (gr * drdn + gz * fn[i, 2])
-            S[i, p] = s
-            D[i, p] = d
+            if deep:
+                d += 2.0 * K * S1[i, p] * fn[i, 2]
+            for k in range(coef.shape[0]):
+                s += coef[k] * ES[k, i, p]
+                d += coef[k] * ED[k, i, p]
+            S[i, p] = f * (S0[i, p] + s)
+            D[i, p] = f * (D0[i, p] + d)
+            if N > 1:
+                sec = p // Ms
+                if 0 < sec and N - sec != sec:
+                    pm = (N - sec) * Ms + p % Ms
+                    S[i, pm] = S[i, p] - f * S0[i, p] + f * S0[i, pm]
+                    D[i, pm] = D[i, p] - f * D0[i, p] + f * D0[i, pm]
     return S, D
+
+
+@njit(cache=True, parallel=True)
+def _basis_block(fc, fn, cents, areas, sizes, gpts, gw, depth, beta, b, N):
+    """Integrals over the panels of the finite-depth basis terms (green.finite_basis) and
+    their n_x-derivatives: ES, ED (1 + len(b), M, P)."""
+    M = fc.shape[0]
+    P = cents.shape[0]
+    Ms = P // N
+    nb = 1 + b.shape[0]
+    ES = np.zeros((nb, M, P))
+    ED = np.zeros((nb, M, P))
+    nd = N // 2 + 1 if N > 1 else 1
+    for i in prange(M):
+        out = np.empty((nb, 3))
+        x, y, z = fc[i, 0], fc[i, 1], fc[i, 2]
+        for p in range(nd * Ms):
+            dx = x - cents[p, 0]
+            dy = y - cents[p, 1]
+            dz = z - cents[p, 2]
+            near = dx * dx + dy * dy + dz * dz < (NEAR * sizes[p]) ** 2
+            nq = 4 if near else 1
+            for q in range(nq):
+                if near:
+                    qx, qy, qz, w = gpts[p, q, 0], gpts[p, q, 1], gpts[p, q, 2], gw[p, q]
+                else:
+                    qx, qy, qz, w = cents[p, 0], cents[p, 1], cents[p, 2], areas[p]
+                ex = x - qx
+                ey = y - qy
+                R = math.sqrt(ex * ex + ey * ey)
+                drdn = (fn[i, 0] * ex + fn[i, 1] * ey) / R if R > 1e-12 else 0.0
+                green.finite_basis(R, z, qz, depth, beta, b, out)
+                for k in range(nb):
+                    ES[k, i, p] += w * out[k, 0]
+                    ED[k, i, p] += w * (out[k, 1] * drdn + out[k, 2] * fn[i, 2])
+            if N > 1:
+                sec = p // Ms
+                if 0 < sec and N - sec != sec:
+                    pm = (N - sec) * Ms + p % Ms
+                    for k in range(nb):
+                        ES[k, i, pm] = ES[k, i, p]
+                        ED[k, i, pm] = ED[k, i, p]
+    return ES, ED
 
 
 # --------------------------------------------------------------------------------------
@@ -163,19 +228,21 @@ class Problem:
             modes |= {1 % N, (N - 1) % N} if dof in ("surge", "sway", "roll", "pitch") else {0}
         self.modes = sorted(modes)  # closed under m -> -m (mod N)
         self.weights = self.nvec * m.areas * self.body  # n_j dS
+        self.gauss_weights = m.gauss_weights * self.body[:, None]
+        self.nvec_gauss = generalised_normals(m, self.ref, self.dofs, points=m.gauss_points) * self.gauss_weights
         self.rankine = self._rankine("wave")
+        if not math.isinf(self.depth):
+            _, _, beta, _, b = green.finite_depth_fit(1.0, self.depth, self.g)  # beta, b: depth only
+            self.basis = _basis_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points,
+                                      m.gauss_weights, self.depth, beta, b, N)
 
     def _rankine(self, kind):
         """Sum of the exactly integrated Rankine terms, and the free-surface image alone."""
         m = self.mesh
-        S, D = _rankine_block(self.fc, self.fn, m.vertices, m.normals, m.centroids, m.areas, m.sizes, 1.0, 0.0)
-        S1 = None
-        for a, b, sign in _images(self.depth, kind):
-            Si, Di = _rankine_block(self.fc, self.fn, m.vertices, m.normals, m.centroids, m.areas, m.sizes, a, b)
-            S = S + sign * Si
-            D = D + sign * Di
-            if (a, b) == (-1.0, 0.0):
-                S1 = Si
+        imgs = np.array([(1.0, 0.0, 1.0)] + _images(self.depth, kind))
+        S, D = _rankine_block(self.fc, self.fn, m.vertices, m.normals, m.centroids, m.areas, m.sizes, imgs)
+        S1, _ = _rankine_block(self.fc, self.fn, m.vertices, m.normals, m.centroids, m.areas, m.sizes,
+                               np.array([(-1.0, 0.0, 1.0)]))
         return S, D, S1
 
     # --- block-circulant reduction -------------------------------------------------------
@@ -216,16 +283,14 @@ class Problem:
         T = green.deep_table()
         K = omega**2 / self.g
         S0, D0, S1 = self.rankine
-        if math.isinf(self.depth):
-            Sw, Dw = _wave_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points, m.gauss_weights,
-                                 K, math.inf, 0.0, 0.0, 0.0, 0.0, _EMPTY, _EMPTY, T)
-            Dw = Dw + 2.0 * K * S1 * self.fn[:, 2:3]
-        else:
-            m0, c, beta, a, b = green.finite_depth_fit(omega, self.depth, self.g)
-            Sw, Dw = _wave_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points, m.gauss_weights,
-                                 K, self.depth, m0, c, K, beta, a, b, T)
-        f = -1.0 / (4 * np.pi)
-        return f * (S0 + Sw), f * (D0 + Dw)
+        m0 = c = 0.0
+        coef, ES, ED = _NO_BASIS
+        if not math.isinf(self.depth):
+            m0, c, _, a, _ = green.finite_depth_fit(omega, self.depth, self.g)
+            coef = np.concatenate([[2 * K - c], a])
+            ES, ED = self.basis
+        return _wave_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points, m.gauss_weights,
+                           K, self.depth, m0, c, T, S0, D0, S1, self.N, coef, ES, ED)
 
     def matrices_inf(self):
         """S and D for omega -> infinity (phi = 0 on z = 0)."""
@@ -254,10 +319,8 @@ class Problem:
             return phi, grad
 
         phi_g, grad_g = field(m.gauss_points)
-        w = m.gauss_weights * self.body[:, None]
-        dphidn = np.einsum("pqk,pk,pq->p", grad_g, m.normals, w) / m.areas  # panel mean
-        nvg = generalised_normals(m, self.ref, self.dofs, points=m.gauss_points)  # (ndof, P, 4)
-        fk = np.einsum("pq,jpq,pq->j", phi_g, nvg, w)
+        dphidn = np.einsum("pqk,pk,pq->p", grad_g, m.normals, self.gauss_weights) / m.areas  # panel mean
+        fk = np.einsum("pq,jpq->j", phi_g, self.nvec_gauss)
         return dphidn, fk
 
     # --- one frequency -------------------------------------------------------------------
@@ -284,7 +347,9 @@ class Problem:
         return -self.rho * I.real.T
 
 
-_EMPTY = np.zeros(0)
+
+
+_NO_BASIS = (np.zeros(0), np.zeros((0, 1, 1)), np.zeros((0, 1, 1)))
 
 
 def generalised_normals(mesh: PanelMesh, ref, dofs, points=None):
