@@ -66,8 +66,9 @@ class Flume:
         return out
 
     def analyse(self, rec: dict, t0: float, t1: float) -> dict:
-        """Regular-wave analysis over [t0, t1]: harmonic height at each probe [m], and
-        incident height, Kr from the wg1-wg3 pair (two-probe) and from all three."""
+        """Regular-wave analysis over [t0, t1]: harmonic height at each probe [m], and (with
+        three probes) incident height and Kr from the first-last pair (two-probe) and from
+        all three (Mansard-Funke)."""
         piston = self.piston
         omega = float(piston.omega[np.argmax(np.abs(piston.amplitude))])
         sel = (rec["t"] >= t0) & (rec["t"] <= t1)
@@ -76,6 +77,8 @@ class Flume:
         xs = [pr.point[0] for pr in self.probes]
         etas = np.array([rec[n][sel] for n in names])
         out = {f"height_{n}": 2 * abs(harmonic(t, e, omega)) for n, e in zip(names, etas)}
+        if len(names) < 3:
+            return out
         two = reflection_regular(t, etas[[0, -1]], [xs[0], xs[-1]], omega, piston.depth)
         three = reflection_regular(t, etas, xs, omega, piston.depth)
         out.update(height_incident=two["height"], kr_two=two["kr"],

@@ -111,11 +111,14 @@ class Piston:
     [m] at rest, generating components ``omega`` [rad/s], ``amplitude`` (complex elevation
     amplitudes [m], phases at x = 0) in water of ``depth`` [m], ramped over ``ramp`` [s].
 
+    Components below 1e-4 of the largest amplitude are dropped (they cost, not count).
+
     Absorption (``absorb=True``): gauge at ``gauge_distance`` [m] in front of the rest
-    face (None: max(0.1*depth, 2h + max excursion + dp)), gain [1/s] (None: sqrt(g/h)),
-    low-pass ``filter_time`` [s] (None: T_shortest/40 of the significant components),
-    components below 1e-4 of the largest amplitude are dropped,
-    ``drift_time`` [s] (None: 5*T_peak). ``history`` collects (t, x_paddle, u_paddle,
+    face (None: max(0.1*depth, 2h + max excursion + dp)) and at y = ``gauge_y`` (3D),
+    ``gain`` [1/s] (None: sqrt(g/h)), low-pass ``filter_time`` [s] (None: T_shortest/40
+    of the significant components), ``drift_time`` [s] (None: 5*T_peak).
+
+    ``history`` collects (t, x_paddle, u_paddle,
     eta_target, eta_measured) on full steps when ``record`` is set.
     """
 
@@ -130,6 +133,7 @@ class Piston:
     gain: float | None = None
     filter_time: float | None = None
     drift_time: float | None = None
+    gauge_y: float = 0.0
     g: float = GRAVITY
     record: bool = False
     history: list = field(default_factory=list)
@@ -184,9 +188,10 @@ class Piston:
 
     @property
     def max_excursion(self) -> float:
-        """Bound on the nominal displacement [m] (sum of |X_n|, or 4.5 rms for many)."""
+        """Bound on the nominal displacement [m]: sum of |X_n| (up to 200 components),
+        else 4.5 rms (a random sea)."""
         a = np.abs(self.stroke)
-        return float(min(a.sum(), 4.5 * math.sqrt(0.5 * np.sum(a * a)) if len(a) > 8 else a.sum()))
+        return float(a.sum() if len(a) <= 200 else 4.5 * math.sqrt(0.5 * np.sum(a * a)))
 
     @property
     def peak_period(self) -> float:
@@ -210,7 +215,7 @@ class Piston:
         span = max(0.25 * self.depth, 3.0 * float(np.abs(self.amplitude).sum()), 4 * h_k)
         self.gauge_z = np.arange(-min(span, self.depth - dp), span, 0.25 * dp)
         # the kernel-sum surface of still water lies ~0.1 dp below z = 0: measure from it
-        self.eta_offset = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z)
+        self.eta_offset = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z, self.gauge_y)
 
     def target_at_gauge(self, t: float) -> float:
         """Target elevation [m] at the gauge (ramped full linear solution)."""
@@ -234,7 +239,8 @@ class Piston:
         full = full_step(sim, t)
         eta_t = eta_m = math.nan
         if self.absorb and full:
-            eta_m = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z) - self.eta_offset
+            eta_m = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z,
+                              self.gauge_y) - self.eta_offset
             eta_t = self._absorb(sim, t, dt, eta_m)
         x, u = self.nominal(t)
         # predictor stage: extrapolate the correction over the half step
