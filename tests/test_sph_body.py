@@ -133,12 +133,12 @@ def test_symmetry_cut_body_may_only_heave():
 # --- hydrostatics in a 2D calm tank ---------------------------------------------------------
 
 
-def _box_float(dp, dofs, draft=0.1, beam=0.3, duration=1.0):
+def _box_float(dp, dofs, draft=0.1, beam=0.3, duration=1.0, depth=0.3, half_width=0.45):
     """A 2D box float (per metre of width: mass rho*beam*draft) in a half tank x >= 0."""
-    s = Settings(dim=2, dp=dp, coefsound=10.0, h_water=0.5)
+    s = Settings(dim=2, dp=dp, coefsound=10.0, h_water=depth)
     shape = Box((-beam / 2, 0.0, -draft), (beam / 2, 0.0, 0.1))
     body = RigidBody("body", 1000.0 * beam * draft, (0, 0, 0), np.eye(3), dofs=dofs, fraction=0.5, dim=2)
-    tk = calm_tank(s, 0.5, 0.6, body_shape=shape, body=body, side_damping=0.0, bottom_damping=0.0)
+    tk = calm_tank(s, depth, half_width, body_shape=shape, body=body, side_damping=0.0, bottom_damping=0.0)
     sim = tk.simulation()
     t, z, f = [], [], []
     while sim.t < duration:
@@ -152,8 +152,8 @@ def _box_float(dp, dofs, draft=0.1, beam=0.3, duration=1.0):
 def test_fixed_body_hydrostatic_force_coarse():
     """Archimedes: vertical fluid force rho g A on a fixed body (per metre), draft = 5 dp.
     Measured 5 % low at dp/draft = 0.2 and 0.6 % at 0.1 (slow test below): first order."""
-    t, _, f, ref = _box_float(0.02, (), duration=1.0)
-    mean = f[t > 0.4].mean()
+    t, _, f, ref = _box_float(0.02, (), duration=0.6)
+    mean = f[t > 0.3].mean()
     assert abs(mean / ref - 1) < 0.07
 
 

@@ -1,0 +1,90 @@
+"""Scene -> SPH tank: [sph] validation, presets, the run's files; the Case130 run (slow)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+
+import wectool
+from wectool.scene import scene_from_dict
+from wectool.sph.wec import PRESETS, options, read_series, run_scene
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "wavebot_paper.json"
+
+
+def _scene(sph=None, **run):
+    raw = {"scene": {"name": "t", "test": "forced_radiation", "method": "sph"},
+           "device": {"preset": "wavebot"},
+           "force": {"signal": "monochromatic", "amplitude": 800.0, "frequency": 0.6},
+           "tank": {"depth": 1.5}, "run": {"duration": 26.0, "dt": 0.005, **run}}
+    if sph is not None:
+        raw["sph"] = sph
+    return scene_from_dict(raw)
+
+
+def test_presets_fill_the_table():
+    quick = options(_scene({"preset": "quick"}))
+    assert quick.dp == PRESETS["quick"]["dp"] and quick.duration == PRESETS["quick"]["max_duration"]
+    paper = options(_scene({"preset": "paper"}))
+    assert paper.dp == 0.02 and paper.duration == 26.0
+    mine = options(_scene({"preset": "quick", "dp": 0.08, "duration": 4.0, "coefsound": 5}))
+    assert (mine.dp, mine.duration, mine.coefsound) == (0.08, 4.0, 5.0)
+    assert mine.settings(1.5).sound_speed(1.5) == pytest.approx(5 * math.sqrt(9.81 * 1.5))
+
+
+@pytest.mark.parametrize("table, field", [({"preset": "fast"}, "sph.preset"), ({"dpp": 0.1}, "sph.dpp"),
+                                          ({"dp": -0.1}, "sph.dp"), ({"dp": 2.0}, "sph.dp"),
+                                          ({"duration": 0}, "sph.duration"), ({"coefsound": 0.5}, "sph.coefsound"),
+                                          ({"threads": 0}, "sph.threads"), ({"cfl": 2.0}, "sph.cfl")])
+def test_bad_sph_keys_name_the_field(table, field):
+    with pytest.raises(wectool.SceneError) as exc:
+        options(_scene(table))
+    assert exc.value.field == field
+
+
+def test_wave_tests_are_refused_clearly(tmp_path):
+    scene = wectool.load_scene(EXAMPLES / "case004_fixed.toml")
+    with pytest.raises(wectool.SceneError, match="wave tank"):
+        run_scene(scene, tmp_path, progress=False)
+
+
+def test_example_scenes_validate():
+    for name in ("case130_radiation.toml", "case063_multisine.toml"):
+        opts = options(wectool.load_scene(EXAMPLES / name))
+        assert opts.preset == "quick"
+
+
+def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro):
+    numba.set_num_threads(1)
+    try:
+        scene = _scene({"preset": "quick", "dp": 0.2, "duration": 0.06, "every": 0.01})
+        h5, png = run_scene(scene, tmp_path, hydro=analytic_wavebot_hydro, progress=False)
+    finally:
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    s = read_series(h5)
+    assert png.is_file() and png.stat().st_size > 0
+    assert s["time"][0] == 0.0 and s["time"][-1] >= 0.06 - 1e-9
+    np.testing.assert_allclose(s["pto_force"], scene.force.force(s["time"]), rtol=1e-12, atol=1e-9)
+    assert {"d1_z", "d1_v", "dp", "particles", "wall_s"} <= set(s["attrs"])
+    # the float starts at rest at its design draft: the fluid carries its weight
+    assert s["fluid_force"][0, 2] == pytest.approx(scene.device.mass * 9.81, rel=0.1)
+
+
+@pytest.mark.slow
+def test_case130_quick_against_linear_model(tmp_path):
+    """Case130 (800 N, 0.60 Hz forced heave) at the quick preset against the Cummins model
+    with BEM coefficients (the study: d1 = 0.96 for z and v against experiment at dp = 3 cm)."""
+    scene = wectool.load_scene(EXAMPLES / "case130_radiation.toml")
+    h5, _ = run_scene(scene, tmp_path, progress=False)
+    attrs = read_series(h5)["attrs"]
+    paper = json.loads(REFERENCE.read_text())["radiation_monochromatic_case130_mask3"]["runs"][0]
+    print(f"quick: d1_z = {attrs['d1_z']:.3f}, d1_v = {attrs['d1_v']:.3f}, wall {attrs['wall_s']:.0f} s, "
+          f"{attrs['particle_steps_per_s']:.3g} particle-steps/s; paper dp = 3 cm: "
+          f"{paper['particles'] * paper['steps'] / (paper['runtime_h'] * 3600):.3g} particle-steps/s")
+    assert attrs["d1_z"] > 0.8 and attrs["d1_v"] > 0.8
