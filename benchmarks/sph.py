@@ -6,7 +6,11 @@ column 0.4 x 0.67 x 0.3 m in the corner at the origin, obstacle 0.12 x 0.12 x 0.
 its corner at x = 0.9, y = 0.24. 2D: column 1 m x 2 m in a 4 m tank. dp is chosen for a
 target particle count (fluid + boundary). Throughput = particles x force evaluations / s
 (symplectic: 2 per step, Verlet: 1), numba compilation and setup excluded (timed from the
-second step on). Peak memory per particle = growth of the peak RSS over the run / particles.
+second step on). Peak memory per particle = peak of the Python/numpy heap (tracemalloc)
+while the case is built and run, divided by the particles. The machine may be shared:
+``Mpe/s`` is wall-clock throughput, ``cpu Mpe/s`` is particle-evaluations per
+(process CPU seconds / threads), what the run would reach with the cores to itself;
+the load average is printed so the two can be judged.
 
     python benchmarks/sph.py            # 100k, 300k, 1M; DBC and mDBC; h/dp = 1.73 and WEC
     python benchmarks/sph.py --quick    # under a minute
@@ -15,9 +19,12 @@ second step on). Peak memory per particle = growth of the peak RSS over the run 
 from __future__ import annotations
 
 import argparse
-import resource
+import os
 import sys
 import time
+import tracemalloc
+
+import numba
 
 import numpy as np
 
@@ -66,27 +73,26 @@ def dp_for(build, n_target: int, coefh: float, dim: int) -> float:
     return dp
 
 
-def rss_mb() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-
-
 def bench(build, n_target, coefh, boundary, steps, dim, integrator="symplectic"):
     dp = dp_for(build, n_target, coefh, dim)
-    rss0 = rss_mb()
+    tracemalloc.start()
     case, s, domain = build(dp, coefh, boundary)
     s.integrator = integrator
     sim = sph.Simulation(case, s, domain=domain)
+    del case
     sim.step()  # compile + warm caches
-    ev0, t0 = sim.evaluations, time.perf_counter()
+    ev0, t0, c0 = sim.evaluations, time.perf_counter(), time.process_time()
     for _ in range(steps):
         sim.step()
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    mem = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
     n = sim.particles.n
     evals = sim.evaluations - ev0
-    mem = (rss_mb() - rss0) * 1e6 / n
     return dict(case=f"{dim}D dam break", n=n, nf=sim.particles.nf, dp=dp, h_dp=s.h / dp,
                 bc=boundary, integ=integrator, steps=steps, evals=evals, wall=wall,
-                rate=n * evals / wall, t_sim=sim.t, mem=max(mem, 0.0))
+                rate=n * evals / wall, cpu_rate=n * evals * numba.get_num_threads() / cpu,
+                t_sim=sim.t, mem=mem / n)
 
 
 def main(argv=None):
@@ -105,17 +111,19 @@ def main(argv=None):
         plan += [(dambreak3d, 300_000, sph.WEC_COEFH, bc, 3) for bc in ("dbc", "mdbc")]
         plan += [(dambreak2d, n, c, "mdbc", 2) for n in (20_000, 80_000)
                  for c in (sph.DAMBREAK_COEFH, sph.WEC_COEFH)]
-        steps = args.steps or 10
+        steps = args.steps or 5
     rows = []
     head = (f"{'case':14s} {'particles':>9s} {'fluid':>8s} {'dp[m]':>8s} {'h/dp':>5s} {'bc':>5s} "
-            f"{'steps':>5s} {'evals':>5s} {'wall[s]':>8s} {'Mpe/s':>6s} {'B/part':>7s}")
+            f"{'steps':>5s} {'evals':>5s} {'wall[s]':>8s} {'Mpe/s':>6s} {'cpu Mpe/s':>9s} "
+            f"{'B/part':>7s} {'load':>5s}")
     print(head)
     for build, n, c, bc, dim in plan:
         r = bench(build, n, c, bc, steps, dim)
         rows.append(r)
         print(f"{r['case']:14s} {r['n']:9d} {r['nf']:8d} {r['dp']:8.5f} {r['h_dp']:5.2f} "
               f"{r['bc']:>5s} {r['steps']:5d} {r['evals']:5d} {r['wall']:8.2f} "
-              f"{r['rate'] / 1e6:6.3f} {r['mem']:7.0f}", flush=True)
+              f"{r['rate'] / 1e6:6.3f} {r['cpu_rate'] / 1e6:9.3f} {r['mem']:7.0f} "
+              f"{os.getloadavg()[0]:5.1f}", flush=True)
 
     def pick(dim, bc, h_dp, n):
         cand = [r for r in rows if r["case"].startswith(f"{dim}D") and r["bc"] == bc
@@ -124,11 +132,15 @@ def main(argv=None):
 
     n3 = 100_000 if args.quick else 300_000
     dbc, mdbc = pick(3, "dbc", 1.73, n3), pick(3, "mdbc", 1.73, n3)
-    print(f"sph_3d_dambreak_dbc_{n3 // 1000}k: {dbc['rate'] / 1e6:.3f} M particle-evaluations/s")
-    print(f"sph_3d_dambreak_mdbc_{n3 // 1000}k: {mdbc['rate'] / 1e6:.3f} M particle-evaluations/s")
-    print(f"sph_mdbc_cost_over_dbc: {dbc['rate'] / mdbc['rate']:.3f} x")
+    for tag, r in (("dbc", dbc), ("mdbc", mdbc)):
+        print(f"sph_3d_dambreak_{tag}_{n3 // 1000}k: {r['rate'] / 1e6:.3f} M particle-evaluations/s")
+        print(f"sph_3d_dambreak_{tag}_{n3 // 1000}k_cpu: {r['cpu_rate'] / 1e6:.3f} "
+              "M particle-evaluations/s")
+    print(f"sph_mdbc_cost_over_dbc: {dbc['cpu_rate'] / mdbc['cpu_rate']:.3f} x")
     r2 = [r for r in rows if r["case"].startswith("2D")][0]
     print(f"sph_2d_dambreak_{r2['n'] // 1000}k: {r2['rate'] / 1e6:.3f} M particle-evaluations/s")
+    print(f"sph_2d_dambreak_{r2['n'] // 1000}k_cpu: {r2['cpu_rate'] / 1e6:.3f} "
+          "M particle-evaluations/s")
     print(f"sph_memory_per_particle: {max(r['mem'] for r in rows):.0f} B")
     return 0
 

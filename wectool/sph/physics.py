@@ -93,7 +93,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, nc
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
         ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
         rhoi = rho[i]
-        pi = tait(rhoi, rho0, b)
+        invri = 1.0 / rhoi
+        pri = tait(rhoi, rho0, b) * invri  # p_a/rho_a
         ix, iy, iz = cell_of(xi, yi, zi, lo, inv, ncx, ncy, ncz)
         first_block = 1 if i < nb else 0  # boundary targets see the fluid block only
         ax = ay = az = dr = vmax = 0.0
@@ -107,17 +108,19 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, nc
                         r2 = dx * dx + dy * dy + dz * dz
                         if r2 >= h2x4 or r2 < 1e-18:
                             continue
-                        f = wendland_f(math.sqrt(r2) * invh, fk)
+                        f = m * wendland_f(math.sqrt(r2) * invh, fk)  # m*F(r)
                         du, dv, dw = ui - nvel[0, j], vi - nvel[1, j], wi - nvel[2, j]
                         vr = du * dx + dv * dy + dw * dz
                         rhoj = nrho[j]
-                        dr += m * f * vr
-                        coef = (pi + npres[j]) / (rhoi * rhoj)
+                        invrj = 1.0 / rhoj
+                        inv_r2 = 1.0 / (r2 + eta2)
+                        dr += f * vr
+                        coef = pri * invrj + npres[j] * invrj * invri  # (p_a + p_b)/(rho_a rho_b)
                         if vr < 0.0:
-                            mu = h * vr / (r2 + eta2)
+                            mu = h * vr * inv_r2
                             coef -= alpha * c0 * mu * 2.0 / (rhoi + rhoj)
                             vmax = max(vmax, -mu)
-                        coef *= m * f
+                        coef *= f
                         ax -= coef * dx
                         ay -= coef * dy
                         az -= coef * dz
@@ -125,7 +128,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, nc
                             cnt += 1
                             if first_block == 0:
                                 psi = rhoj - rhoi + hydro * dz  # dz = z_a - z_b
-                                dr -= d2hc * psi * f * r2 / (r2 + eta2) * m / rhoj
+                                dr -= d2hc * psi * f * r2 * inv_r2 * invrj
         ace[0, i], ace[1, i], ace[2, i] = ax, ay, az
         drho[i] = dr
         viscmax[i] = vmax
