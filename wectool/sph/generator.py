@@ -91,7 +91,12 @@ class Cylinder:
 
 @dataclass
 class Mesh:
-    """Closed triangle mesh (a trimesh.Trimesh or a file path readable by trimesh)."""
+    """Closed triangle mesh (a trimesh.Trimesh or a file path readable by trimesh).
+
+    Closest points are found triangle by triangle (Ericson's Voronoi-region test), the
+    inside by the generalised winding number (sum of the triangles' solid angles / 4pi):
+    O(points x faces), fine for the few-thousand-face hulls of a tank case.
+    """
 
     mesh: object
 
@@ -104,16 +109,56 @@ class Mesh:
             from ..errors import MeshError
 
             raise MeshError("mesh", "the mesh is not closed (watertight); cannot tell inside")
+        self.tri = np.asarray(self.mesh.vertices, float)[np.asarray(self.mesh.faces)]
 
-    def sdf(self, x):
-        import trimesh
-
-        return -trimesh.proximity.signed_distance(self.mesh, x)  # trimesh: > 0 inside
+    def winding(self, x):
+        total = np.zeros(len(x))
+        for a, b, c in self.tri:
+            pa, pb, pc = a - x, b - x, c - x
+            la, lb, lc = (np.linalg.norm(v, axis=1) for v in (pa, pb, pc))
+            num = np.einsum("ij,ij->i", pa, np.cross(pb, pc))
+            den = (la * lb * lc + np.einsum("ij,ij->i", pa, pb) * lc
+                   + np.einsum("ij,ij->i", pb, pc) * la + np.einsum("ij,ij->i", pc, pa) * lb)
+            total += 2.0 * np.arctan2(num, den)
+        return total / (4.0 * np.pi)
 
     def closest_surface(self, x):
-        import trimesh
+        best, dist = np.zeros_like(x), np.full(len(x), np.inf)
+        for a, b, c in self.tri:
+            q = _closest_on_triangle(x, a, b, c)
+            d = np.linalg.norm(q - x, axis=1)
+            closer = d < dist
+            best[closer], dist[closer] = q[closer], d[closer]
+        return best
 
-        return trimesh.proximity.closest_point(self.mesh, x)[0]
+    def sdf(self, x):
+        d = np.linalg.norm(self.closest_surface(x) - x, axis=1)
+        return np.where(self.winding(x) > 0.5, -d, d)
+
+
+def _closest_on_triangle(p, a, b, c):
+    """Closest points on triangle abc to the points p (m, 3) (Ericson 2005, 5.1.5)."""
+    ab, ac, bc = b - a, c - a, c - b
+    ap, bp, cp = p - a, p - b, p - c
+    d1, d2 = ap @ ab, ap @ ac
+    d3, d4 = bp @ ab, bp @ ac
+    d5, d6 = cp @ ab, cp @ ac
+    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_ab = d1 / (d1 - d3)
+        t_ac = d2 / (d2 - d6)
+        t_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        denom = 1.0 / (va + vb + vc)
+    conds = [(d1 <= 0) & (d2 <= 0), (d3 >= 0) & (d4 <= d3), (vc <= 0) & (d1 >= 0) & (d3 <= 0),
+             (d6 >= 0) & (d5 <= d6), (vb <= 0) & (d2 >= 0) & (d6 <= 0),
+             (va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0)]
+    choices = [a + 0 * p, b + 0 * p, a + t_ab[:, None] * ab, c + 0 * p, a + t_ac[:, None] * ac,
+               b + t_bc[:, None] * bc]
+    face = a + (vb * denom)[:, None] * ab + (vc * denom)[:, None] * ac
+    out = face
+    for cond, ch in zip(reversed(conds), reversed(choices)):
+        out = np.where(cond[:, None], ch, out)
+    return out
 
 
 def lattice(lo, hi, dp: float, dim: int, origin=(0.0, 0.0, 0.0)) -> np.ndarray:

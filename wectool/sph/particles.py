@@ -10,9 +10,10 @@ each particle's original index for output.
 Precision. Positions stay float64: a 7-digit float32 position in a 10 m tank resolves
 only ~1 micron, and the time integration of x += v*dt with dt ~ 1e-5 s loses steps of
 1e-8 m in float32. The interaction arithmetic is only pair differences (r_ab ~ dp), for
-which float32 would suffice, but measured here the gather kernel is limited by candidate
-rejection and branch work, not by memory bandwidth (see benchmarks/sph.py), so float32
-copies of the neighbour arrays did not pay off enough to justify a second code path.
+which float32 would suffice; but float32 copies of the neighbour arrays (half the memory
+traffic of the pair loop) ran no faster here (271 vs 258 ms CPU per evaluation of the
+300k-particle 3D dam break): the kernel is bound by candidate tests, square roots and
+divisions, not by bandwidth, so float32 does not pay off and everything is float64.
 """
 
 from __future__ import annotations

@@ -19,6 +19,7 @@ from contextlib import contextmanager
 import numba
 import numpy as np
 
+from ..errors import SceneError
 from .boundaries import mdbc_density
 from .generator import Case
 from .integrators import Symplectic, Verlet, cfl_dt
@@ -40,7 +41,8 @@ class Simulation:
     def __init__(self, case: Case, settings: Settings, *, domain=None, periodic=(), symmetry=(),
                  hooks=(), probes=()):
         if case.dim != settings.dim or abs(case.dp - settings.dp) > 1e-12 * settings.dp:
-            raise ValueError("case and settings disagree on dim or dp")
+            raise SceneError("sph.dp", f"the case was built with dim={case.dim}, dp={case.dp:g}; "
+                             f"the settings say dim={settings.dim}, dp={settings.dp:g}")
         self.settings, self.case = settings, case
         s = settings
         self.c0 = s.sound_speed(case.fluid_height())
