@@ -50,7 +50,7 @@ def _damping_nodes(omega, damping, fine: float = 0.01, tail_factor: float = 20.0
 
 
 def radiation_irf(omega, damping, t):
-    """K(t) [N/m/s... N s/m per s] = (2/pi) int B(w) cos(w t) dw, exact for the piecewise-linear
+    """K(t) [N/m] = (2/pi) int B(w) cos(w t) dw, exact for the piecewise-linear
     B of :func:`_damping_nodes` (Filon-type: each segment integrated in closed form)."""
     wn, bn = _damping_nodes(omega, damping)
     t = np.atleast_1d(np.asarray(t, float))
@@ -726,6 +726,7 @@ def run_scene(scene, out, hydro=None) -> list:
     h5 = ts.save(out / f"{scene.name}_cummins.h5")
     png = plots.time_series(ts, out / f"{scene.name}_cummins.png", title=f"{scene.name}: Cummins, "
                             f"state-space radiation order {solver.rad.order}")
-    print(f"{scene.name}: {len(ts.t) - 1} steps of {r.dt:g} s; max |z| = {np.max(np.abs(ts.z)):.4g} m, "
-          f"max |F_pto| = {np.max(np.abs(ts.f_pto)):.4g} N, mean absorbed power {ts.mean_power(r.duration / 2):.4g} W")
+    pto = (f", max |F_pto| = {np.max(np.abs(ts.f_pto)):.4g} N, mean absorbed power over the second half "
+           f"{ts.mean_power(r.duration / 2):.4g} W") if scene.pto is not None else ""
+    print(f"{scene.name}: {len(ts.t) - 1} steps of {r.dt:g} s; max |z| = {np.max(np.abs(ts.z)):.4g} m{pto}")
     return [h5, png]
