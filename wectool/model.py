@@ -354,7 +354,9 @@ class FrequencyModel:
             raise SceneError("pto", "a power matrix needs a PI law (pto) or optimise=True")
         for i, h in enumerate(hs):
             for j, t in enumerate(tp):
-                if optimise:
+                if optimise and self.drag == 0.0 and i > 0 and hs[0] > 0:  # linear: gains fixed, P ~ Hs^2
+                    kk[i, j], bb[i, j], power[i, j] = kk[0, j], bb[0, j], power[0, j] * (h / hs[0]) ** 2
+                elif optimise:
                     kk[i, j], bb[i, j], power[i, j] = self.optimal_gains_sea(h, t, gamma)
                 else:
                     kk[i, j], bb[i, j] = pto.k_pto, pto.b_pto
