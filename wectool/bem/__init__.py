@@ -57,7 +57,15 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
     if not (depth > 0):
         raise SceneError("depth", f"{depth:g} m; must be > 0 or inf")
     headings = np.atleast_1d(np.asarray(headings, dtype=float))
-    mesh = _pm(device.hull, **mesh_options)
+    opts = dict(mesh_options)
+    k_max = omega.max() ** 2 / device.g
+    if opts.get("lid", True) and device.is_axisymmetric:
+        if opts.get("lid_depth") is None:
+            opts.setdefault("lid_max_depth", 0.3 / k_max)  # lid-layer resonance above 3 K_max
+        # the lid lies on the surface, where the waves vary on 1/K: keep K*size below 0.7
+        ps = opts.get("panel_size") or math.inf
+        opts.setdefault("lid_panel_size", min(ps, 0.7 / k_max))
+    mesh = _pm(device.hull, **opts)
     prob = Problem(mesh, dofs, device.center_of_gravity, depth, device.rho, device.g)
     t_setup = time.perf_counter() - t0
     nw, nd, nh = len(omega), len(dofs), len(headings)

@@ -19,13 +19,30 @@ import numpy as np
 from ..errors import MeshError, SceneError
 from ..hull import AxisymmetricHull, MeshHull
 
-# 2x2 Gauss-Legendre on [0, 1]
-_G2 = np.array([0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)])
+
+def _quad_gauss(v, order):
+    """order x order Gauss-Legendre points (P, order^2, 3) and weights of the bilinear map
+    of each quadrilateral (a triangle is a quad with a repeated vertex)."""
+    x, w = np.polynomial.legendre.leggauss(order)
+    x, w = 0.5 * (x + 1), 0.5 * w
+    pts = np.empty((len(v), order * order, 3))
+    wts = np.empty((len(v), order * order))
+    k = 0
+    for s, ws in zip(x, w):
+        for t, wt in zip(x, w):
+            pts[:, k] = (1 - s) * (1 - t) * v[:, 0] + s * (1 - t) * v[:, 1] + s * t * v[:, 2] + (1 - s) * t * v[:, 3]
+            ds = (1 - t) * (v[:, 1] - v[:, 0]) + t * (v[:, 2] - v[:, 3])
+            dt = (1 - s) * (v[:, 3] - v[:, 0]) + s * (v[:, 2] - v[:, 1])
+            wts[:, k] = ws * wt * np.linalg.norm(np.cross(ds, dt), axis=1)
+            k += 1
+    return pts, wts
+
 
 
 @dataclass(frozen=True)
 class PanelMesh:
-    """Flat panels: vertices (P, 4, 3), normals, centroids, areas, sizes, 2x2 Gauss points."""
+    """Flat panels: vertices (P, 4, 3), normals, centroids, areas, sizes (largest diagonal),
+    2x2 and 4x4 Gauss points and weights."""
 
     vertices: np.ndarray
     is_lid: np.ndarray
@@ -53,21 +70,12 @@ class PanelMesh:
         object.__setattr__(self, "centroids", cen)
         diag = np.maximum(np.linalg.norm(d1, axis=1), np.linalg.norm(d2, axis=1))
         object.__setattr__(self, "sizes", diag)
-        # 2x2 Gauss points of the bilinear map of the (planar) quad, weights = |J| w
-        pts = np.empty((len(v), 4, 3))
-        wts = np.empty((len(v), 4))
-        k = 0
-        for s in _G2:
-            for t in _G2:
-                p = (1 - s) * (1 - t) * v[:, 0] + s * (1 - t) * v[:, 1] + s * t * v[:, 2] + (1 - s) * t * v[:, 3]
-                ds = (1 - t) * (v[:, 1] - v[:, 0]) + t * (v[:, 2] - v[:, 3])
-                dt = (1 - s) * (v[:, 3] - v[:, 0]) + s * (v[:, 2] - v[:, 1])
-                pts[:, k] = p
-                wts[:, k] = 0.25 * np.linalg.norm(np.cross(ds, dt), axis=1)
-                k += 1
-        wts *= (area / wts.sum(axis=1))[:, None]  # exact area (quad slightly non-planar)
-        object.__setattr__(self, "gauss_points", pts)
-        object.__setattr__(self, "gauss_weights", wts)
+        # 2x2 and 4x4 Gauss points of the bilinear map of the (planar) quad, weights |J| w
+        for name, order in (("gauss", 2), ("gauss4", 4)):
+            pts, wts = _quad_gauss(v, order)
+            wts *= (area / wts.sum(axis=1))[:, None]  # exact panel area
+            object.__setattr__(self, f"{name}_points", pts)
+            object.__setattr__(self, f"{name}_weights", wts)
         if len(v) % self.n_sectors:
             raise MeshError(self.name, "panel count is not a multiple of the sector count")
 
@@ -160,6 +168,7 @@ def _meridian_nodes(mer: np.ndarray, size: float, fine: float) -> np.ndarray:
 
 def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n_theta: int | None = None,
                       refine: float = 0.3, lid: bool = True, lid_depth: float | None = None,
+                      lid_max_depth: float | None = None, lid_panel_size: float | None = None,
                       name: str | None = None) -> PanelMesh:
     """Panels of an axisymmetric hull from its meridian.
 
@@ -168,7 +177,10 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
     ``n_theta`` sectors (default: azimuthal length about panel_size at the largest radius,
     a multiple of 4, at least 16). ``lid``: an interior lid on the waterplane for
     irregular-frequency removal, at the first meridian node below the waterline
-    (``refine*panel_size`` deep) or at z = -lid_depth.
+    (``refine*panel_size`` deep, or ``lid_max_depth`` if that is less) or at z = -lid_depth,
+    in rings of width ``lid_panel_size`` (default panel_size).
+    The layer above the lid has its first sloshing resonance above K = 1/depth, so the
+    solver passes lid_max_depth = 0.3/K_max.
     """
     mer = _wetted_meridian(hull.profile)
     draft = -mer[:, 1].min()
@@ -185,12 +197,18 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
         raise SceneError("bem.n_theta", f"{n_theta!r}; must be an integer >= 3")
     n_theta = int(n_theta)
     nodes = _meridian_nodes(mer, panel_size, refine * panel_size)
+    if lid and lid_depth is None and lid_max_depth is not None and lid_max_depth < -nodes[1, 1]:
+        lid_depth = lid_max_depth
     if lid and lid_depth is not None:
-        if not 0 < lid_depth < -nodes[1, 1]:
-            raise SceneError("bem.lid_depth", f"{lid_depth:g} m; must be in (0, {-nodes[1, 1]:g}) m, "
-                             "above the first meridian node")
-        t = lid_depth / -nodes[1, 1]
-        nodes = np.insert(nodes, 1, nodes[0] + t * (nodes[1] - nodes[0]), axis=0)
+        if not 0 < lid_depth < draft:
+            raise SceneError("bem.lid_depth", f"{lid_depth:g} m; must be in (0, {draft:g}) m")
+        k = int(np.argmax(nodes[:, 1] <= -lid_depth))
+        if abs(nodes[k, 1] + lid_depth) > 1e-9 * draft:
+            t = (-lid_depth - nodes[k - 1, 1]) / (nodes[k, 1] - nodes[k - 1, 1])
+            nodes = np.insert(nodes, k, nodes[k - 1] + t * (nodes[k] - nodes[k - 1]), axis=0)
+        lid_node = k
+    else:
+        lid_node = 1
     dth = 2 * math.pi / n_theta
     strip = []
     for (r1, z1), (r2, z2) in zip(nodes[:-1], nodes[1:]):
@@ -200,8 +218,8 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
         # the lid meets the hull at a meridian node (a clean edge junction: no collocation
         # point lies on the lid's edge); the thin layer above it has its first sloshing
         # resonance near K = 1/lid_depth, far above the frequencies of interest
-        zl, r_lid = nodes[1, 1], nodes[1, 0]
-        nr = max(1, math.ceil(r_lid / panel_size))
+        zl, r_lid = nodes[lid_node, 1], nodes[lid_node, 0]
+        nr = max(1, math.ceil(r_lid / (lid_panel_size or panel_size)))
         rr = np.linspace(r_lid, 0.0, nr + 1)
         for r1, r2 in zip(rr[:-1], rr[1:]):
             # normal down (into the body): order (r1, 0), (r2, 0), (r2, dth), (r1, dth)
@@ -278,6 +296,8 @@ def panel_mesh(hull, symmetry: bool = True, **options) -> PanelMesh:
     if isinstance(hull, AxisymmetricHull):
         m = axisymmetric_mesh(hull, **options)
     elif isinstance(hull, MeshHull):
+        options.pop("lid_max_depth", None)
+        options.pop("lid_panel_size", None)
         bad = set(options) - {"lid", "lid_depth", "name"}
         if bad:
             raise SceneError("bem", f"options {sorted(bad)} apply to axisymmetric hulls only")

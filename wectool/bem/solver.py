@@ -97,10 +97,10 @@ def _images(depth: float, kind: str):
 # frequency-dependent wave blocks
 # --------------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, K, depth, m0, c, T, S0, D0, S1, N, coef, ES, ED):
+def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0, c, T, S0, D0, S1, N, coef, ES, ED):
     """S and D = -(S0, D0 + wave part)/(4 pi) between field points and panels; S0, D0 hold
     the Rankine terms; the wave part by the centroid rule far, 2x2 Gauss within NEAR panel
-    sizes; deep water adds the exactly integrated 2K/r1 (S1 = int 1/r1) to the
+    sizes or where K*size > 0.25 near the surface, 4x4 Gauss where K*size > 1; deep water adds the exactly integrated 2K/r1 (S1 = int 1/r1) to the
     z-derivative; finite depth adds sum_k coef[k] (ES, ED)[k] (the fitted basis terms).
 
     With N > 1 sectors the strip is mirror-symmetric about its mid-plane, so sector d and
@@ -112,6 +112,7 @@ def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, K, depth, m0, c, T, S0, D
     D = np.empty((M, P), dtype=np.complex128)
     f = -1.0 / (4.0 * math.pi)
     deep = math.isinf(depth)
+    kq = K if deep else max(K, m0)
     nd = N // 2 + 1 if N > 1 else 1
     for i in prange(M):
         x, y, z = fc[i, 0], fc[i, 1], fc[i, 2]
@@ -120,11 +121,17 @@ def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, K, depth, m0, c, T, S0, D
             dy = y - cents[p, 1]
             dz = z - cents[p, 2]
             near = dx * dx + dy * dy + dz * dz < (NEAR * sizes[p]) ** 2
-            nq = 4 if near else 1
+            # the wave part oscillates on the scale 1/K near the surface: Gauss points there too
+            surf = kq * (z + cents[p, 2]) > -4.0
+            fine = surf and kq * sizes[p] > 1.0
+            near = near or (surf and kq * sizes[p] > 0.25)
+            nq = 16 if fine else (4 if near else 1)
             s = 0j
             d = 0j
             for q in range(nq):
-                if near:
+                if fine:
+                    qx, qy, qz, w = g4pts[p, q, 0], g4pts[p, q, 1], g4pts[p, q, 2], g4w[p, q]
+                elif near:
                     qx, qy, qz, w = gpts[p, q, 0], gpts[p, q, 1], gpts[p, q, 2], gw[p, q]
                 else:
                     qx, qy, qz, w = cents[p, 0], cents[p, 1], cents[p, 2], areas[p]
@@ -290,7 +297,7 @@ class Problem:
             coef = np.concatenate([[2 * K - c], a])
             ES, ED = self.basis
         return _wave_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points, m.gauss_weights,
-                           K, self.depth, m0, c, T, S0, D0, S1, self.N, coef, ES, ED)
+                           m.gauss4_points, m.gauss4_weights, K, self.depth, m0, c, T, S0, D0, S1, self.N, coef, ES, ED)
 
     def matrices_inf(self):
         """S and D for omega -> infinity (phi = 0 on z = 0)."""

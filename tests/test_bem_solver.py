@@ -1,0 +1,202 @@
+"""wectool.bem.solve against published data, analytic limits and the energy/reciprocity
+relations of linear wave theory (never against itself only)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import wectool
+from wectool.bem import solve
+from wectool.bem.mesh import panel_mesh
+from wectool.bem.solver import Problem
+from wectool.errors import SceneError
+from wectool.waves import group_velocity, wavenumber
+
+REF = "/work/shared/reference/hulme1982_hemisphere_heave.csv"
+RHO, G = 1000.0, 9.81
+
+
+def hemisphere(a=1.0):
+    th = np.linspace(0, np.pi / 2, 201)
+    prof = np.array([(0, 0.0)] + [(a * np.cos(t), -a * np.sin(t)) for t in th])
+    prof[-1, 0] = 0
+    return wectool.Device(wectool.AxisymmetricHull(prof, name="hemisphere"), mass=RHO * 2 / 3 * np.pi * a**3,
+                          dofs=("surge", "heave", "pitch"))
+
+
+def test_hemisphere_heave_against_hulme_1982():
+    """Hulme (1982), J. Fluid Mech. 121: A and B of a floating hemisphere, K a = 0.1 ... 3,
+    within 2 % (moderate mesh: 54 meridian panels x 64 sectors, lid on)."""
+    ref = np.loadtxt(REF, delimiter=",", skiprows=3)
+    ref = ref[(ref[:, 0] >= 0.1) & (ref[:, 0] <= 3.0)]
+    om = np.sqrt(ref[:, 0] * G)
+    hd = solve(hemisphere(), om, panel_size=0.05, n_theta=64, headings=())
+    m = RHO * 2 / 3 * np.pi
+    A = hd.added_mass[:, 0, 0] / m
+    B = hd.radiation_damping[:, 0, 0] / (m * om)
+    assert np.all(np.abs(A / ref[:, 1] - 1) < 0.02)
+    assert np.all(np.abs(B / ref[:, 2] - 1) < 0.02)
+    # infinite frequency: the image of the hemisphere is the sphere, A_inf = rho V / 2
+    assert hd.added_mass_inf[0, 0] / m == pytest.approx(0.5, rel=0.02)
+
+
+def test_truncated_cylinder_low_frequency_limits():
+    """Truncated vertical cylinder a = 1 m, draft 1 m, deep water. No published table is
+    used (we are not certain enough of digits from Yeung 1981 to quote them); instead the
+    analytic long-wave limits: excitation -> rho g A_wp (Froude-Krylov of a hydrostatic
+    wave) and B33 -> rho w^3 A_wp^2 / (2 g) (energy relation with that excitation)."""
+    prof = np.array([(0, 0.2), (1.0, 0.2), (1.0, -1.0), (0.0, -1.0)])
+    dev = wectool.Device(wectool.AxisymmetricHull(prof, name="cylinder"), mass=RHO * np.pi)
+    om = np.array([0.05, 0.1])
+    hd = solve(dev, om, panel_size=0.1, n_theta=64, infinite_frequency=False)
+    awp = np.pi  # (the 64-gon waterplane is 0.16 % smaller)
+    X = np.abs(hd.excitation_force[:, 0, 0])
+    assert X[0] == pytest.approx(RHO * G * awp, rel=3e-3)
+    B = hd.radiation_damping[:, 0, 0]
+    assert B / (RHO * om**3 * awp**2 / (2 * G)) == pytest.approx([1, 1], rel=0.02)
+
+
+@pytest.fixture(scope="module")
+def wavebot_problem():
+    dev = wectool.wavebot()
+    mesh = panel_mesh(dev.hull, panel_size=0.05, lid_max_depth=0.05)
+    return dev, Problem(mesh, ("heave",), dev.center_of_gravity, math.inf, dev.rho, dev.g)
+
+
+@pytest.mark.parametrize("f_hz", [0.3, 0.6, 1.0])
+def test_wavebot_energy_and_haskind_relations(wavebot_problem, f_hz):
+    """B33 = k |X3|^2 / (4 rho g Cg) with the Haskind excitation (1 %), and Haskind
+    excitation vs direct diffraction + Froude-Krylov (2 %). (The energy identity holds for
+    the discrete source method only as the mesh converges: 1.9 % at 0.1 m panels, 0.9 % at
+    0.05 m near the damping peak.)"""
+    dev, prob = wavebot_problem
+    w = 2 * np.pi * f_hz
+    r = prob.frequency(w, [0.0], haskind=True)
+    X_dir = (r["FK"] + r["DIF"])[0, 0]
+    X_h = r["HASKIND"][0, 0]
+    k, cg = wavenumber(w), group_velocity(w)
+    assert r["B"][0, 0] == pytest.approx(k * abs(X_h) ** 2 / (4 * RHO * G * cg), rel=0.01)
+    assert abs(X_h - X_dir) < 0.02 * abs(X_dir)
+
+
+def test_surge_pitch_energy_relations_and_reciprocity():
+    """Truncated cylinder (a = draft = 1 m), moments about (0, 0, -0.2): surge and pitch
+    (modes m = +-1) obey B11 = k|X1|^2/(8 rho g Cg) and B55 likewise for an axisymmetric
+    body (|X(beta)| ~ |cos beta|), Haskind = direct excitation, A15 = A51, B15 = B51."""
+    prof = np.array([(0, 0.2), (1.0, 0.2), (1.0, -1.0), (0.0, -1.0)])
+    dev = wectool.Device(wectool.AxisymmetricHull(prof, name="cylinder"), mass=RHO * np.pi,
+                         dofs=("surge", "heave", "pitch"), center_of_gravity=(0, 0, -0.2))
+    mesh = panel_mesh(dev.hull, panel_size=0.08, n_theta=128)
+    prob = Problem(mesh, dev.dofs, dev.center_of_gravity, math.inf, RHO, G)
+    w = math.sqrt(0.8 * G)
+    r = prob.frequency(w, [0.0], haskind=True)
+    k, cg = wavenumber(w), group_velocity(w)
+    X_dir = (r["FK"] + r["DIF"])[0]
+    for j in (0, 2):  # surge, pitch
+        assert r["B"][j, j] == pytest.approx(k * abs(r["HASKIND"][0, j]) ** 2 / (8 * RHO * G * cg), rel=0.02)
+        assert abs(r["HASKIND"][0, j] - X_dir[j]) < 0.03 * abs(X_dir[j])
+    assert r["A"][0, 2] == pytest.approx(r["A"][2, 0], rel=0.01)
+    assert r["B"][0, 2] == pytest.approx(r["B"][2, 0], rel=0.01)
+    # heave decouples from surge and pitch for a body of revolution
+    assert abs(r["A"][1, 0]) < 1e-6 * r["A"][1, 1] and abs(r["A"][1, 2]) < 1e-6 * r["A"][1, 1]
+    # a wave along +y excites sway/roll, not surge/pitch
+    r90 = prob.frequency(w, [np.pi / 2])
+    assert abs((r90["FK"] + r90["DIF"])[0, 0]) < 1e-6 * abs(X_dir[0])
+
+
+def test_symmetry_reduction_matches_full_matrix():
+    """Block-circulant FFT reduction = the same panels solved as one dense system."""
+    dev = wectool.wavebot()
+    om = [2 * np.pi * 0.7]
+    a = solve(dev, om, panel_size=0.2, n_theta=16)
+    b = solve(dev, om, panel_size=0.2, n_theta=16, symmetry=False)
+    assert a.mesh["sectors"] == 16 and b.mesh["sectors"] == 1
+    assert a.added_mass[0, 0, 0] == pytest.approx(b.added_mass[0, 0, 0], rel=1e-9)
+    assert a.radiation_damping[0, 0, 0] == pytest.approx(b.radiation_damping[0, 0, 0], rel=1e-9)
+    assert a.excitation_force[0, 0, 0] == pytest.approx(b.excitation_force[0, 0, 0], rel=1e-9)
+
+
+def _spikiness(hd):
+    A = hd.added_mass[:, 0, 0]
+    return np.max(np.abs(np.diff(A, 2)) / A[1:-1])
+
+
+def test_lid_removes_irregular_frequencies_wavebot():
+    """Without the lid the WaveBot shows irregular-frequency spikes near 0.9 and 1.8 Hz;
+    with it the added mass is smooth (fast check over 0.5-2 Hz, coarse mesh)."""
+    dev = wectool.wavebot()
+    om = 2 * np.pi * np.arange(0.5, 2.0001, 0.025)
+    with_lid = solve(dev, om, panel_size=0.1, infinite_frequency=False)
+    no_lid = solve(dev, om, panel_size=0.1, lid=False, infinite_frequency=False)
+    assert _spikiness(no_lid) > 0.05
+    assert _spikiness(with_lid) < 0.01
+    assert with_lid.radiation_damping.min() > -0.005 * with_lid.radiation_damping.max()
+
+
+@pytest.mark.slow
+def test_lid_no_spikes_wavebot_0p1_to_3hz():
+    dev = wectool.wavebot()
+    om = 2 * np.pi * np.arange(0.1, 3.0001, 0.025)
+    hd = solve(dev, om, panel_size=0.05, infinite_frequency=False)
+    assert _spikiness(hd) < 0.01
+    assert hd.radiation_damping.min() > -0.005 * hd.radiation_damping.max()
+
+
+def _resonance(hd, mass):
+    A, B, _, K = hd.heave()
+    w = hd.omega
+    react = w * (mass + A) - K / w
+    i = int(np.nonzero(np.diff(np.sign(react)))[0][0])
+    t = react[i] / (react[i] - react[i + 1])
+    w_r = w[i] + t * (w[i + 1] - w[i])
+    a_r = A[i] + t * (A[i + 1] - A[i])
+    return w_r / (2 * np.pi), math.sqrt(K / (mass + a_r)) / (2 * np.pi)
+
+
+@pytest.mark.parametrize("depth", [math.inf, 2.0, 1.5])
+def test_wavebot_heave_resonance(depth):
+    """Resonance of Zi = B + i(w(M + A) - K/w), M = 858 kg, equals the undamped estimate
+    sqrt(K/(M + A))/(2 pi) with our A33, and sits near the 0.65 Hz the study reads."""
+    dev = wectool.wavebot()
+    om = 2 * np.pi * np.linspace(0.5, 0.8, 7)
+    hd = solve(dev, om, depth=depth, panel_size=0.1, infinite_frequency=False)
+    f_r, f_est = _resonance(hd, 858.0)
+    assert f_r == pytest.approx(f_est, rel=2e-3)
+    assert 0.6 < f_r < 0.7
+
+
+def test_finite_depth_solution_tends_to_deep():
+    dev = wectool.wavebot()
+    om = [2 * np.pi * 0.8]
+    deep = solve(dev, om, panel_size=0.15, n_theta=24)
+    fin = solve(dev, om, depth=15.0, panel_size=0.15, n_theta=24)
+    assert fin.added_mass[0, 0, 0] == pytest.approx(deep.added_mass[0, 0, 0], rel=2e-3)
+    assert fin.radiation_damping[0, 0, 0] == pytest.approx(deep.radiation_damping[0, 0, 0], rel=2e-3)
+    assert abs(fin.excitation_force[0, 0, 0] - deep.excitation_force[0, 0, 0]) < 2e-3 * abs(deep.excitation_force[0, 0, 0])
+
+
+def test_user_errors():
+    dev = wectool.wavebot()
+    with pytest.raises(SceneError, match="depth"):
+        solve(dev, [1.0], depth=0.4)
+    with pytest.raises(SceneError, match="omega"):
+        solve(dev, [0.0, 1.0])
+    with pytest.raises(SceneError, match="dofs"):
+        solve(dev, [1.0], dofs=("bob",))
+    with pytest.raises(SceneError, match="panel_size"):
+        solve(dev, [1.0], panel_size=-1)
+
+
+def test_hydrodata_roundtrip_and_bemio(tmp_path):
+    dev = wectool.wavebot()
+    hd = solve(dev, 2 * np.pi * np.array([0.4, 0.6]), panel_size=0.2, n_theta=16)
+    back = wectool.HydroData.load(hd.save(tmp_path / "wb.h5"))
+    assert np.allclose(back.added_mass, hd.added_mass) and np.allclose(back.excitation_force, hd.excitation_force)
+    assert back.mesh["panels"] == hd.mesh["panels"] and back.provenance["code"] == "wectool.bem"
+    import h5py
+
+    with h5py.File(hd.to_bemio(tmp_path / "wb_bemio.h5"), "r") as f:
+        am = f["body1/hydro_coeffs/added_mass/all"][()]
+        assert am.shape == (6, 6, 2)
+        assert am[2, 2, 0] == pytest.approx(hd.added_mass[0, 0, 0] / dev.rho)
