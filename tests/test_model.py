@@ -133,6 +133,9 @@ def test_sea_state_power_and_matrix(model):
     assert res.power == pytest.approx(p_spec, rel=0.03)
     pm = model.power_matrix([0.1, 0.2], [1.4, 1.8], pto=CASE149)
     assert np.allclose(pm.power[1], 4 * pm.power[0], rtol=1e-9)  # linear model: P ~ Hs^2
+    best = model.power_matrix([0.1, 0.2], [1.6], optimise=True)
+    assert best.power[1, 0] == pytest.approx(4 * best.power[0, 0], rel=1e-9)
+    assert best.power[1, 0] >= p_spec
     k, b, p = model.optimal_gains_sea(0.2, 1.6)
     assert p >= p_spec and p >= model.sea_power(*model.optimal_gains(1.0, 1.6)[:2], 0.2, 1.6)
     assert model.is_stable(PIController(k, b))
