@@ -72,6 +72,10 @@ def _cmd_run(args) -> int:
     import importlib
 
     scene, out = _scene_and_out(args)
+    if args.method:
+        import dataclasses
+
+        scene = dataclasses.replace(scene, method=args.method)
     if scene.method not in RUNNERS:
         raise SceneError("scene.method", f"{scene.method!r} cannot be run here; `wectool run` knows {sorted(RUNNERS)}")
     module, func = RUNNERS[scene.method]
@@ -102,6 +106,27 @@ def _cmd_gains(args) -> int:
     return 0
 
 
+def _cmd_bem(args) -> int:
+    from pathlib import Path
+
+    from tqdm import tqdm
+
+    from . import bem
+
+    scene, out = _scene_and_out(args)
+    s = scene.bem
+    path = Path(args.out) if args.out and args.out.endswith(".h5") else out / f"{scene.name}_hydro.h5"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with tqdm(total=s.n_freq, desc="bem", unit="freq", disable=args.quiet) as bar:
+        hd = bem.solve(scene.device, s.omega, depth=scene.depth, dofs=tuple(scene.device.dofs),
+                       panel_size=s.panel_size, lid=s.lid, progress=bar.update)
+    print(bem.summary(hd, scene.device.mass))
+    print(f"wrote {hd.save(path)}")
+    if args.bemio:
+        print(f"wrote {hd.to_bemio(args.bemio, volume=scene.device.hydrostatics().volume)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wectool",
@@ -119,6 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="output folder (default: the scene's run.output)")
     p.add_argument("--hydro", help="HydroData HDF5 file to use instead of running the BEM")
+    p.add_argument("--method", choices=sorted(RUNNERS), help="run with this method instead of the scene's")
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("gains", help="PI gain study (k_pto x b_pto) for a scene's waves -> HDF5 + PNG")
@@ -130,6 +156,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--k-range", type=float, nargs=2, metavar=("MIN", "MAX"), help="k_pto range [N/m]")
     p.add_argument("--b-range", type=float, nargs=2, metavar=("MIN", "MAX"), help="b_pto range [N s/m]")
     p.set_defaults(func=_cmd_gains)
+
+    p = sub.add_parser("bem", help="BEM radiation/diffraction for a scene's device and [bem] band -> HDF5")
+    p.add_argument("scene", help="scene file (TOML)")
+    p.add_argument("--out", help="output .h5 file or folder (default: the scene's run.output)")
+    p.add_argument("--bemio", metavar="PATH", help="also write the WEC-Sim BEMIO .h5 layout to PATH")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_bem)
     return parser
 
 
