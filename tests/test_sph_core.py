@@ -47,7 +47,9 @@ def test_cell_list_matches_brute_force(periodic):
     case.fluid[0] = (pts + rng.uniform(-0.3, 0.3, pts.shape) * dp * [1, 0, 1], vel, None)
     planes = [Periodic(0, 0.0, length)] if periodic else []
     if periodic:
-        case.groups["tank"] = tuple(a[case.groups["tank"][0][:, 2] < 0] for a in case.groups["tank"])
+        x = case.groups["tank"][0]
+        floor = (x[:, 2] < 0) & (x[:, 0] >= 0) & (x[:, 0] < length)  # one period of floor
+        case.groups["tank"] = tuple(a[floor] for a in case.groups["tank"])
     sim = sph.Simulation(case, s, periodic=planes)
     p = sim.particles
     probe = np.column_stack([rng.uniform(0, length, 200), np.zeros(200), rng.uniform(0, 0.25, 200)])
@@ -107,3 +109,28 @@ def test_settings_errors():
         sph.Settings(boundary="free")
     with pytest.raises(SceneError, match="sph.dim"):
         sph.Settings(dim=4)
+
+
+def test_periodic_channel_uniform_flow():
+    """Uniform flow over a flat floor in a periodic channel: particles wrap around, the
+    flow stays uniform along the channel (no seam at the period) and hydrostatic; it only
+    slows by the floor's (artificial-viscosity) friction."""
+    dp, length, depth, u0 = 0.01, 0.2, 0.1, 0.2
+    case, s = tank_case(2, dp, length, depth)
+    x, g = case.groups["tank"]
+    floor = (x[:, 2] < 0) & (x[:, 0] >= 0) & (x[:, 0] < length)
+    case.groups["tank"] = (x[floor], g[floor])
+    pts, _, surf = case.fluid[0]
+    case.fluid[0] = (pts, np.tile([u0, 0, 0], (len(pts), 1)), surf)
+    sim = sph.Simulation(case, s, periodic=[Periodic(0, 0.0, length)],
+                         probes=[sph.Probe("p", "pressure", (0.1, 0, 0.03))])
+    ids0 = np.sort(sim.particles.ids)
+    sim.run(0.6, progress=False)  # the fluid travels 0.12 m: most particles wrapped
+    p = sim.particles
+    assert np.array_equal(np.sort(p.ids), ids0)
+    assert p.pos[0, p.fluid].min() >= 0 and p.pos[0, p.fluid].max() < length
+    u, x = p.vel[0, p.fluid], p.pos[0, p.fluid]
+    assert u.mean() == pytest.approx(u0, rel=0.06) and np.abs(p.vel[2, p.fluid]).max() < 0.05 * u0
+    bins = [u[(x >= a) & (x < a + length / 4)].mean() for a in np.arange(4) * length / 4]
+    assert np.ptp(bins) < 0.02 * u0
+    assert sim.sample()["p"][0] == pytest.approx(1000 * 9.81 * (depth - 0.03), rel=0.03)

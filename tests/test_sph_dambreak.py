@@ -18,8 +18,8 @@ def experiment():
     return data[data[:, 1] < 3.95]  # the front must still be inside the 4 m tank
 
 
-def fronts(dp, times):
-    case, s, domain = dambreak_case(dp)
+def fronts(dp, times, **settings):
+    case, s, domain = dambreak_case(dp, **settings)
     sim = sph.Simulation(case, s, domain=domain)
     out = []
     for t in times:
@@ -28,9 +28,10 @@ def fronts(dp, times):
     return np.array(out)
 
 
-def test_dambreak_front_coarse():
+@pytest.mark.parametrize("integrator,boundary", [("symplectic", "mdbc"), ("verlet", "dbc")])
+def test_dambreak_front_coarse(integrator, boundary):
     ref = experiment()
-    x = fronts(0.05, ref[:, 0])
+    x = fronts(0.05, ref[:, 0], integrator=integrator, boundary=boundary)
     assert index_of_agreement(x, ref[:, 1]) >= 0.80
     assert np.all(x >= ref[:, 1] - 0.1)  # an instant release leads the gate opening
 

@@ -61,7 +61,8 @@ class CellGrid:
 
 @dataclass
 class Periodic:
-    """Periodic boundary on ``axis`` (0, 1, 2) between ``lo`` and ``hi`` [m]."""
+    """Periodic boundary on ``axis`` (0, 1, 2) between ``lo`` and ``hi`` [m]; every particle
+    (boundaries too) must lie in [lo, hi) on that axis."""
 
     axis: int
     lo: float

@@ -50,6 +50,7 @@ class Simulation:
         self.particles = case.particles(s.rho0, self.c0, s.gravity)
         self.group_ids = case.group_ids
         self.periodic, self.symmetry = list(periodic), list(symmetry)
+        self._check_planes()
         self.hooks, self.probes = list(hooks), list(probes)
         self.grid = CellGrid.around(*self._domain(domain), s.h, s.cell_reach, s.dim)
         self.integrator = Symplectic(self.particles.n) if s.integrator == "symplectic" \
@@ -157,6 +158,19 @@ class Simulation:
         for pl in self.periodic:
             x = p.pos[pl.axis, p.nb:]
             x[:] = pl.lo + np.mod(x - pl.lo, pl.hi - pl.lo)
+
+    def _check_planes(self) -> None:
+        pos = self.particles.pos
+        for pl in self.periodic:
+            x = pos[pl.axis]
+            if x.min() < pl.lo or x.max() >= pl.hi:
+                raise SceneError("periodic", f"axis {pl.axis}: particles span [{x.min():.4g}, "
+                                 f"{x.max():.4g}] m, outside the period [{pl.lo:g}, {pl.hi:g}) m")
+        for sp in self.symmetry:
+            d = sp.side * (pos[sp.axis] - sp.position)
+            if d.min() <= 0:
+                raise SceneError("symmetry", f"axis {sp.axis}: particles on both sides of the "
+                                 f"plane at {sp.position:g} m; keep only the side {sp.side:+d}")
 
     def _domain(self, domain):
         if domain is not None:
