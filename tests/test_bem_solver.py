@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import wectool
-from wectool.bem import solve
+from wectool.bem import heave_resonance, solve
 from wectool.bem.mesh import panel_mesh
 from wectool.bem.solver import Problem
 from wectool.errors import SceneError
@@ -143,17 +143,6 @@ def test_lid_no_spikes_wavebot_0p1_to_3hz():
     assert hd.radiation_damping.min() > -0.005 * hd.radiation_damping.max()
 
 
-def _resonance(hd, mass):
-    A, B, _, K = hd.heave()
-    w = hd.omega
-    react = w * (mass + A) - K / w
-    i = int(np.nonzero(np.diff(np.sign(react)))[0][0])
-    t = react[i] / (react[i] - react[i + 1])
-    w_r = w[i] + t * (w[i + 1] - w[i])
-    a_r = A[i] + t * (A[i + 1] - A[i])
-    return w_r / (2 * np.pi), math.sqrt(K / (mass + a_r)) / (2 * np.pi)
-
-
 @pytest.mark.parametrize("depth", [math.inf, 2.0, 1.5])
 def test_wavebot_heave_resonance(depth):
     """Resonance of Zi = B + i(w(M + A) - K/w), M = 858 kg, equals the undamped estimate
@@ -161,7 +150,7 @@ def test_wavebot_heave_resonance(depth):
     dev = wectool.wavebot()
     om = 2 * np.pi * np.linspace(0.5, 0.8, 7)
     hd = solve(dev, om, depth=depth, panel_size=0.1, infinite_frequency=False)
-    f_r, f_est = _resonance(hd, 858.0)
+    f_r, f_est, _ = heave_resonance(hd, 858.0)
     assert f_r == pytest.approx(f_est, rel=2e-3)
     assert 0.6 < f_r < 0.7
 

@@ -112,3 +112,44 @@ def hydrostatic_stiffness(device, dofs):
         K6[3, 3] = K6[4, 4] = gm
     idx = [DOF_NAMES.index(d) for d in dofs]
     return K6[np.ix_(idx, idx)]
+
+
+def heave_resonance(hd, mass: float):
+    """Heave resonance of Zi = B + i(w(M + A) - K/w): the zero of the reactance, with A(w)
+    a cubic spline through hd.omega. Returns (f_r [Hz], f_undamped [Hz] =
+    sqrt(K/(M + A(f_r)))/2pi, A(f_r)), or None when the reactance keeps its sign."""
+    from scipy.interpolate import CubicSpline
+    from scipy.optimize import brentq
+
+    A, _, _, K = hd.heave()
+    w = hd.omega
+    react = w * (mass + A) - K / w
+    idx = np.nonzero(np.diff(np.sign(react)))[0]
+    if len(idx) == 0:
+        return None
+    i = int(idx[0])
+    a_of = CubicSpline(w, A) if len(w) > 3 else (lambda x: np.interp(x, w, A))
+    w_r = brentq(lambda x: x * (mass + a_of(x)) - K / x, w[i], w[i + 1], xtol=1e-12)
+    a_r = float(a_of(w_r))
+    return w_r / (2 * np.pi), math.sqrt(K / (mass + a_r)) / (2 * np.pi), a_r
+
+
+def summary(hd, mass: float, n_rows: int = 6) -> str:
+    """A short text report: mesh, timing, heave resonance, A33, B33, |X3| at a few frequencies."""
+    depth = "infinite" if math.isinf(hd.depth) else f"{hd.depth:g} m"
+    m, p = hd.mesh, hd.provenance
+    lines = [f"mesh: {m.get('panels')} panels ({m.get('body_panels')} body + {m.get('lid_panels')} lid), "
+             f"symmetry: {m.get('symmetry')}; depth {depth}; {len(hd.omega)} frequencies in "
+             f"{p.get('wall_time_s', float('nan')):.2f} s"]
+    if "heave" in hd.dofs:
+        res = heave_resonance(hd, mass)
+        if res is None:
+            lines.append("heave resonance: outside the frequency band")
+        else:
+            lines.append(f"heave resonance (Zi reactance = 0, M = {mass:g} kg): {res[0]:.4f} Hz; "
+                         f"undamped estimate sqrt(K/(M+A))/2pi = {res[1]:.4f} Hz with A33 = {res[2]:.1f} kg")
+        A, B, X, K = hd.heave()
+        lines.append(f"{'f [Hz]':>8} {'A33 [kg]':>10} {'B33 [N s/m]':>12} {'|X3| [N/m]':>11}")
+        for k in np.unique(np.linspace(0, len(hd.omega) - 1, min(n_rows, len(hd.omega))).round().astype(int)):
+            lines.append(f"{hd.omega[k] / (2 * np.pi):8.3f} {A[k]:10.1f} {B[k]:12.1f} {abs(X[k]):11.1f}")
+    return "\n".join(lines)

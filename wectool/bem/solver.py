@@ -165,14 +165,15 @@ def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0,
 @njit(cache=True, parallel=True)
 def _basis_block(fc, fn, cents, areas, sizes, gpts, gw, depth, beta, b, N):
     """Integrals over the panels of the finite-depth basis terms (green.finite_basis) and
-    their n_x-derivatives: ES, ED (1 + len(b), M, P)."""
+    their n_x-derivatives: ES, ED (1 + len(b), M, P') for the first P' = (N//2 + 1) sectors
+    (the others are their mirror images, see _wave_block)."""
     M = fc.shape[0]
     P = cents.shape[0]
     Ms = P // N
     nb = 1 + b.shape[0]
-    ES = np.zeros((nb, M, P))
-    ED = np.zeros((nb, M, P))
     nd = N // 2 + 1 if N > 1 else 1
+    ES = np.zeros((nb, M, nd * Ms))
+    ED = np.zeros((nb, M, nd * Ms))
     for i in prange(M):
         out = np.empty((nb, 3))
         x, y, z = fc[i, 0], fc[i, 1], fc[i, 2]
@@ -195,13 +196,6 @@ def _basis_block(fc, fn, cents, areas, sizes, gpts, gw, depth, beta, b, N):
                 for k in range(nb):
                     ES[k, i, p] += w * out[k, 0]
                     ED[k, i, p] += w * (out[k, 1] * drdn + out[k, 2] * fn[i, 2])
-            if N > 1:
-                sec = p // Ms
-                if 0 < sec and N - sec != sec:
-                    pm = (N - sec) * Ms + p % Ms
-                    for k in range(nb):
-                        ES[k, i, pm] = ES[k, i, p]
-                        ED[k, i, pm] = ED[k, i, p]
     return ES, ED
 
 
