@@ -27,11 +27,11 @@ def hemisphere(a=1.0):
 
 def test_hemisphere_heave_against_hulme_1982():
     """Hulme (1982), J. Fluid Mech. 121: A and B of a floating hemisphere, K a = 0.1 ... 3,
-    within 2 % (moderate mesh: 54 meridian panels x 64 sectors, lid on)."""
+    within 2 % (moderate mesh: 0.05 a panels, 54 per meridian strip x 128 sectors, lid on)."""
     ref = np.loadtxt(REF, delimiter=",", skiprows=3)
     ref = ref[(ref[:, 0] >= 0.1) & (ref[:, 0] <= 3.0)]
     om = np.sqrt(ref[:, 0] * G)
-    hd = solve(hemisphere(), om, panel_size=0.05, n_theta=64, headings=())
+    hd = solve(hemisphere(), om, panel_size=0.05, headings=())
     m = RHO * 2 / 3 * np.pi
     A = hd.added_mass[:, 0, 0] / m
     B = hd.radiation_damping[:, 0, 0] / (m * om)
@@ -41,18 +41,68 @@ def test_hemisphere_heave_against_hulme_1982():
     assert hd.added_mass_inf[0, 0] / m == pytest.approx(0.5, rel=0.02)
 
 
+def cylinder_heave_eigen(a, T, h, omega, n=30, m=60):
+    """Heave A33, B33 of a truncated vertical cylinder (radius a, draft T) in depth h by
+    eigenfunction matching at r = a (Yeung 1981, Appl. Ocean Res. 3(3), 119-133: the same
+    method, our own implementation; independent of the panel code). exp(+i w t)."""
+    from scipy.optimize import brentq
+    from scipy.special import hankel2, iv, kv
+
+    K, d = omega**2 / G, h - T
+    k = float(wavenumber(omega, h))
+    km = [brentq(lambda x: x * np.tan(x * h) + K, (j - 0.5) * np.pi / h + 1e-12, j * np.pi / h - 1e-12)
+          for j in range(1, m + 1)]
+    lam = np.arange(n + 1) * np.pi / d
+    x, w = np.polynomial.legendre.leggauss(200)
+    u1, w1 = 0.5 * d * (x + 1), 0.5 * d * w  # u = z + h under the cylinder
+    u2, w2 = 0.5 * h * (x + 1), 0.5 * h * w  # outside
+    Z = [lambda u: np.cosh(k * u)] + [lambda u, q=q: np.cos(q * u) for q in km]
+    dR2 = [-k * hankel2(1, k * a) / hankel2(0, k * a)] + [-q * kv(1, q * a) / kv(0, q * a) for q in km]
+    dR1 = [0.0] + [q * iv(1, q * a) / iv(0, q * a) for q in lam[1:]]
+    na, nb = n + 1, m + 1
+    mat = np.zeros((na + nb, na + nb), complex)
+    rhs = np.zeros(na + nb, complex)
+    for i in range(na):  # continuity of phi under the cylinder, projected on cos(lam_i u)
+        c = np.cos(lam[i] * u1)
+        mat[i, i] = np.sum(w1 * c * c)
+        mat[i, na:] = [-np.sum(w1 * Zj(u1) * c) for Zj in Z]
+        rhs[i] = -np.sum(w1 * (u1**2 - a**2 / 2) / (2 * d) * c)  # particular solution
+    for j in range(nb):  # radial velocity: 0 on the wall, continuous below, projected on Z_j
+        mat[na + j, na + j] = dR2[j] * np.sum(w2 * Z[j](u2) ** 2)
+        mat[na + j, :na] = [-dR1[i] * np.sum(w1 * np.cos(lam[i] * u1) * Z[j](u1)) for i in range(na)]
+        rhs[na + j] = np.sum(w1 * (-a / (2 * d)) * Z[j](u1))
+    A = np.linalg.solve(mat, rhs)[:na]
+    # int phi n_z dS over the bottom (n_z = -1)
+    I = (np.pi / d) * (d**2 * a**2 / 2 - a**4 / 8) + A[0] * np.pi * a**2
+    I += sum(A[i] * (-1) ** i * 2 * np.pi * a * iv(1, lam[i] * a) / (lam[i] * iv(0, lam[i] * a)) for i in range(1, na))
+    return RHO * I.real, -omega * RHO * I.imag
+
+
+def test_truncated_cylinder_finite_depth_against_eigenfunction_solution():
+    """a = 1 m, draft 0.5 m, depth 2 m (finite-depth Green function in the solver): A33 and
+    B33 within 1.5 % of the converged eigenfunction-matching solution (its own truncation
+    n = 30/60 is converged to 0.1 %)."""
+    a, T, h = 1.0, 0.5, 2.0
+    prof = np.array([(0, 0.2), (a, 0.2), (a, -T), (0.0, -T)])
+    dev = wectool.Device(wectool.AxisymmetricHull(prof, name="cylinder"), mass=RHO * np.pi * a * a * T)
+    om = np.array([0.5, 1.0, 2.0, 3.0])
+    hd = solve(dev, om, depth=h, panel_size=0.1, headings=(), infinite_frequency=False)
+    for w, A, B in zip(om, hd.added_mass[:, 0, 0], hd.radiation_damping[:, 0, 0]):
+        A_ref, B_ref = cylinder_heave_eigen(a, T, h, w)
+        assert A == pytest.approx(A_ref, rel=0.015)
+        assert B == pytest.approx(B_ref, rel=0.015)
+
+
 def test_truncated_cylinder_low_frequency_limits():
-    """Truncated vertical cylinder a = 1 m, draft 1 m, deep water. No published table is
-    used (we are not certain enough of digits from Yeung 1981 to quote them); instead the
-    analytic long-wave limits: excitation -> rho g A_wp (Froude-Krylov of a hydrostatic
+    """Deep water, long waves: excitation -> rho g A_wp (Froude-Krylov of a hydrostatic
     wave) and B33 -> rho w^3 A_wp^2 / (2 g) (energy relation with that excitation)."""
     prof = np.array([(0, 0.2), (1.0, 0.2), (1.0, -1.0), (0.0, -1.0)])
     dev = wectool.Device(wectool.AxisymmetricHull(prof, name="cylinder"), mass=RHO * np.pi)
     om = np.array([0.05, 0.1])
-    hd = solve(dev, om, panel_size=0.1, n_theta=64, infinite_frequency=False)
-    awp = np.pi  # (the 64-gon waterplane is 0.16 % smaller)
+    hd = solve(dev, om, panel_size=0.1, infinite_frequency=False)
+    awp = np.pi
     X = np.abs(hd.excitation_force[:, 0, 0])
-    assert X[0] == pytest.approx(RHO * G * awp, rel=3e-3)
+    assert X[0] == pytest.approx(RHO * G * awp, rel=2e-3)
     B = hd.radiation_damping[:, 0, 0]
     assert B / (RHO * om**3 * awp**2 / (2 * G)) == pytest.approx([1, 1], rel=0.02)
 

@@ -169,7 +169,7 @@ def _meridian_nodes(mer: np.ndarray, size: float, fine: float) -> np.ndarray:
 def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n_theta: int | None = None,
                       refine: float = 0.3, lid: bool = True, lid_depth: float | None = None,
                       lid_max_depth: float | None = None, lid_panel_size: float | None = None,
-                      name: str | None = None) -> PanelMesh:
+                      equal_area: bool = True, name: str | None = None) -> PanelMesh:
     """Panels of an axisymmetric hull from its meridian.
 
     ``panel_size`` [m] is the largest meridian panel length (default draft/12), refined to
@@ -178,7 +178,9 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
     a multiple of 4, at least 16). ``lid``: an interior lid on the waterplane for
     irregular-frequency removal, at the first meridian node below the waterline
     (``refine*panel_size`` deep, or ``lid_max_depth`` if that is less) or at z = -lid_depth,
-    in rings of width ``lid_panel_size`` (default panel_size).
+    in rings of width ``lid_panel_size`` (default panel_size). ``equal_area``: put the
+    vertices on the polygon of the same area as each circle of the hull (default), not on
+    the inscribed one.
     The layer above the lid has its first sloshing resonance above K = 1/depth, so the
     solver passes lid_max_depth = 0.3/K_max.
     """
@@ -226,10 +228,13 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
             strip.append([(r1, 0.0, zl), (r2, 0.0, zl), (r2, dth, zl), (r1, dth, zl)])
     strip = np.array(strip)  # (M, 4, 3) in (r, theta, z)
     verts = np.empty((n_theta, len(strip), 4, 3))
+    # vertices on the equal-area polygon: its sections have the circles' areas (the
+    # inscribed polygon loses 2 pi^2/(3 N^2) of them), so volume and waterplane are kept
+    scale = math.sqrt(dth / math.sin(dth)) if equal_area else 1.0
     for s in range(n_theta):
         th = strip[..., 1] + s * dth
-        verts[s, ..., 0] = strip[..., 0] * np.cos(th)
-        verts[s, ..., 1] = strip[..., 0] * np.sin(th)
+        verts[s, ..., 0] = scale * strip[..., 0] * np.cos(th)
+        verts[s, ..., 1] = scale * strip[..., 0] * np.sin(th)
         verts[s, ..., 2] = strip[..., 2]
     is_lid = np.tile(np.arange(len(strip)) >= n_body, n_theta)
     return PanelMesh(verts.reshape(-1, 4, 3), is_lid, n_theta, name or hull.name)
