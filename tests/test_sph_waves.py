@@ -80,7 +80,8 @@ def test_piston_irregular_components():
     pad = Piston.from_wave(1, wave, ramp=5.0)
     big = np.abs(wave.amplitudes) > 1e-4 * np.abs(wave.amplitudes).max()
     w, a = wave.omega[big], wave.amplitudes[big]
-    np.testing.assert_allclose(np.abs(pad.stroke), np.abs(a) * stroke_ratio(wavenumber(w, 2.0) * 2.0))
+    kh = wavenumber(w, 2.0) * 2.0
+    np.testing.assert_allclose(np.abs(pad.stroke), np.abs(a) * stroke_ratio(kh))
     # X_n lags the elevation by 90 degrees (velocity in phase with it)
     ph = np.angle(pad.stroke / a)
     np.testing.assert_allclose(ph, -np.pi / 2, atol=1e-12)
@@ -104,7 +105,8 @@ def test_components_from_signal_round_trip():
 def _two_wave_records(x, t, a_i, a_r, omega, depth, noise=0.0, seed=0):
     k = float(wavenumber(omega, depth))
     rng = np.random.default_rng(seed)
-    return np.array([np.real(a_i * np.exp(1j * (omega * t - k * xp)) + a_r * np.exp(1j * (omega * t + k * xp)))
+    return np.array([np.real(a_i * np.exp(1j * (omega * t - k * xp))
+                             + a_r * np.exp(1j * (omega * t + k * xp)))
                      + noise * rng.standard_normal(len(t)) for xp in x])
 
 
@@ -115,11 +117,13 @@ def test_two_and_three_probe_regular():
     L = 2 * math.pi / float(wavenumber(omega, depth))
     x2 = [3.0, 3.0 + L / 4]
     r2 = reflection_regular(t, _two_wave_records(x2, t, a_i, a_r, omega, depth), x2, omega, depth)
-    assert r2["kr"] == pytest.approx(0.23, rel=1e-6) and r2["height"] == pytest.approx(0.11, rel=1e-6)
+    assert r2["kr"] == pytest.approx(0.23, rel=1e-6)
+    assert r2["height"] == pytest.approx(0.11, rel=1e-6)
     x3 = [3.0, 3.0 + L / 10, 3.0 + L / 4]
     r3 = reflection_regular(t, _two_wave_records(x3, t, a_i, a_r, omega, depth, noise=0.004), x3,
                             omega, depth)
-    assert r3["kr"] == pytest.approx(0.23, abs=0.01) and r3["height"] == pytest.approx(0.11, rel=0.01)
+    assert r3["kr"] == pytest.approx(0.23, abs=0.01)
+    assert r3["height"] == pytest.approx(0.11, rel=0.01)
     with pytest.raises(SceneError):
         separate([0.1, 0.1], [0.0, L / 2], 2 * math.pi / L)  # k*dx = pi: singular pair
     assert abs(harmonic(t, 0.3 + np.cos(omega * t + 0.5), omega) - np.exp(0.5j)) < 1e-12

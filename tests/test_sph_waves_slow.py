@@ -1,7 +1,7 @@
 """Long SPH wave checks (slow): the study's regular waves in a 2D flume at 2 m depth, and
 active absorption of a wave reflected back to the paddle.
 
-The flume resolution comes from WECTOOL_FLUME_DP [m] (default 0.03; the study used 0.01 in
+The flume resolution comes from WECTOOL_FLUME_DP [m] (default 0.04; the study used 0.01 in
 2D and 0.02 in 3D): on the shared 2-core machine a 16 s flume run costs about
 (fluid area / dp^2) * (16 s / dt) particle-steps at ~0.5-1 million per second.
 """
@@ -23,7 +23,7 @@ from wectool.waves import RegularWave, group_velocity
 
 pytestmark = pytest.mark.slow
 
-FLUME_DP = float(os.environ.get("WECTOOL_FLUME_DP", "0.03"))
+FLUME_DP = float(os.environ.get("WECTOOL_FLUME_DP", "0.04"))
 
 
 @pytest.fixture

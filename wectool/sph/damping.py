@@ -67,7 +67,8 @@ class DampingZone:
             raise SceneError("damping.overlimit", f"{self.overlimit!r}; must be >= 0")
         n = np.asarray(self.direction, dtype=float)
         if n.shape != (3,) or not np.linalg.norm(n) > 0:
-            raise SceneError("damping.direction", f"{self.direction!r}; expected a non-zero (x, y, z)")
+            raise SceneError("damping.direction",
+                             f"{self.direction!r}; expected a non-zero (x, y, z)")
         self._normal = n / np.linalg.norm(n)
         self._origin = np.asarray(self.origin, dtype=float)
         self._factor = np.asarray(self.factor, dtype=float)

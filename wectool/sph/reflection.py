@@ -4,7 +4,8 @@ At one frequency the record at probe p (position x_p) has the complex amplitude
 Z_p = A_I*exp(-i*k*x_p) + A_R*exp(+i*k*x_p) (waves travelling in +x and -x, complex
 amplitudes of exp(+i*omega*t)). Two probes give Goda & Suzuki (1976) exactly:
 
-    A_I = (Z_1*exp(i*k*D) - Z_2)/(2i*sin(k*D)),  A_R = (Z_2 - Z_1*exp(-i*k*D))/(2i*sin(k*D))
+    A_I = (Z_1*exp(i*k*D) - Z_2)/(2i*sin(k*D)),
+    A_R = (Z_2 - Z_1*exp(-i*k*D))/(2i*sin(k*D))
 
 (x_1 = 0, x_2 = D; singular where k*D is a multiple of pi, best near D = L/4), and three or more give the least-squares estimate of Mansard & Funke (1980), which tolerates
 noise and the singular spacings of a single pair. The reflection coefficient is

@@ -21,11 +21,15 @@ Active absorption (AWAS, after Altomare et al. 2017, Schaffer & Klopman 2000): t
 surface is measured every step at a gauge a short distance d in front of the paddle (the
 kernel-sum surface of :mod:`output`, robust against splashes, relative to its still-water
 level at the start); the error
-e = eta_target(x0 + d) - eta_measured is low-pass filtered (first order, time constant
-tau_f) and corrects the paddle velocity, u_corr = G*e_f, with the shallow-water linear gain
+e = eta_target(x0 + d) - eta_measured is delayed by d/c (a reflected wave passes the gauge
+that much before it reaches the paddle; c = phase speed at the peak), low-pass filtered
+(first order, time constant tau_f) and corrects the paddle velocity, u_corr = G*e_f, with
+the shallow-water linear gain
 G = sqrt(g/h) (a reflected wave travelling in -x carries u = -sqrt(g/h)*eta). Drift
-control: the integrated correction x_corr leaks back to zero with time constant tau_d,
-u_corr = G*e_f - x_corr/tau_d, so the paddle stays centred.
+control: the slow mean of the error (a low-pass over tau_d; wave set-down and the bias of
+the measured surface are ~0.03 H) is removed, and the integrated correction x_corr leaks
+back to zero over tau_d, u_corr = G*(e_f - <e_f>_tau_d) - x_corr/tau_d, so the paddle
+stays centred (a bias b alone would otherwise park it G*b*tau_d forward).
 
 Use (a hook of :class:`runner.Simulation`)::
 
@@ -37,6 +41,7 @@ Use (a hook of :class:`runner.Simulation`)::
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -116,7 +121,8 @@ class Piston:
     Absorption (``absorb=True``): gauge at ``gauge_distance`` [m] in front of the rest
     face (None: max(0.1*depth, 2h + max excursion + dp)) and at y = ``gauge_y`` (3D),
     ``gain`` [1/s] (None: sqrt(g/h)), low-pass ``filter_time`` [s] (None: T_shortest/40
-    of the significant components), ``drift_time`` [s] (None: 5*T_peak).
+    of the significant components), ``drift_time`` [s] (None: 5*T_peak), ``delay`` [s]
+    applied to the error (None: d/c at the peak frequency).
 
     ``history`` collects (t, x_paddle, u_paddle,
     eta_target, eta_measured) on full steps when ``record`` is set.
@@ -133,6 +139,7 @@ class Piston:
     gain: float | None = None
     filter_time: float | None = None
     drift_time: float | None = None
+    delay: float | None = None
     gauge_y: float = 0.0
     g: float = GRAVITY
     record: bool = False
@@ -155,7 +162,7 @@ class Piston:
         self.a0 = self.amplitude * np.exp(-1j * self.k * self.x0)  # at the paddle face
         self.stroke = -1j * self.a0 * stroke_ratio(self.k * self.depth)  # X_n [m]
         self._ready = False
-        self.x_corr = self.u_corr = self.err_f = 0.0
+        self.x_corr = self.u_corr = self.err_f = self.err_mean = 0.0
 
     @classmethod
     def from_wave(cls, group, wave, x0: float = 0.0, **kwargs) -> "Piston":
@@ -210,6 +217,11 @@ class Piston:
             self.filter_time = 2 * math.pi / self.omega[sig].max() / 40.0
         if self.drift_time is None:
             self.drift_time = 5.0 * self.peak_period
+        if self.delay is None:  # the reflected wave reaches the face d/c after the gauge
+            kp = float(self.k[np.argmax(np.abs(self.amplitude))])
+            wp = float(self.omega[np.argmax(np.abs(self.amplitude))])
+            self.delay = self.gauge_distance * kp / wp
+        self._errors = deque()
         self.gauge_amp = self.a0 * np.array([gauge_transfer(w, self.depth, self.gauge_distance,
                                                             g=self.g) for w in self.omega])
         span = max(0.25 * self.depth, 3.0 * float(np.abs(self.amplitude).sum()), 4 * h_k)
@@ -217,15 +229,27 @@ class Piston:
         # the kernel-sum surface of still water lies ~0.1 dp below z = 0: measure from it
         self.eta_offset = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z, self.gauge_y)
 
+    def _delayed_error(self, t: float) -> float:
+        """Error at time t (linear interpolation in the recorded history; 0 before it)."""
+        e = self._errors
+        while len(e) > 1 and e[1][0] <= t:
+            e.popleft()
+        if e[0][0] >= t:
+            return e[0][1] if e[0][0] == t else 0.0
+        (t0, e0), (t1, e1) = e[0], e[1]
+        return e0 + (e1 - e0) * (t - t0) / (t1 - t0)
+
     def target_at_gauge(self, t: float) -> float:
         """Target elevation [m] at the gauge (ramped full linear solution)."""
         return self._ramp(t)[0] * float(np.real(self.gauge_amp @ np.exp(1j * self.omega * t)))
 
     def _absorb(self, sim, t: float, dt: float, eta_m: float) -> float:
         eta_t = self.target_at_gauge(t)
-        err = eta_t - eta_m if math.isfinite(eta_m) else 0.0
+        self._errors.append((t, eta_t - eta_m if math.isfinite(eta_m) else 0.0))
+        err = self._delayed_error(t - self.delay)
         self.err_f += (err - self.err_f) * dt / (self.filter_time + dt)
-        self.u_corr = self.gain * self.err_f - self.x_corr / self.drift_time
+        self.err_mean += (self.err_f - self.err_mean) * dt / (self.drift_time + dt)
+        self.u_corr = self.gain * (self.err_f - self.err_mean) - self.x_corr / self.drift_time
         self.x_corr += self.u_corr * dt
         return eta_t
 
