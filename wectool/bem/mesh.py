@@ -289,7 +289,9 @@ def _fan_lid(tri: np.ndarray, zl: float, name: str) -> np.ndarray:
         out.append([p0, pa, pb] if n[2] < 0 else [p0, pb, pa])
     out = np.array(out)
     # a star-shaped waterplane: every fan triangle has the same sense around the centroid
-    sense = np.sign(np.cross(np.array([e[0][:2] for e in bnd]) - c, np.array([e[1][:2] for e in bnd]) - c))
+    u = np.array([e[0][:2] for e in bnd]) - c
+    w = np.array([e[1][:2] for e in bnd]) - c
+    sense = np.sign(u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0])
     if np.any(sense != sense[0]):
         raise MeshError(name, "waterline is not a single star-shaped loop: the lid cannot be built; pass lid=False")
     return out
