@@ -97,23 +97,31 @@ def _images(depth: float, kind: str):
 # frequency-dependent wave blocks
 # --------------------------------------------------------------------------------------
 @njit(cache=True, parallel=True)
-def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0, c, T, S0, D0, S1, N, coef, ES, ED):
-    """S and D = -(S0, D0 + wave part)/(4 pi) between field points and panels; S0, D0 hold
-    the Rankine terms; the wave part by the centroid rule far, 2x2 Gauss within NEAR panel
-    sizes or where K*size > 0.25 near the surface, 4x4 Gauss where K*size > 1; deep water adds the exactly integrated 2K/r1 (S1 = int 1/r1) to the
-    z-derivative; finite depth adds sum_k coef[k] (ES, ED)[k] (the fitted basis terms).
+def _wave_modes(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0, c, T, N, modes, coef, ES, ED):
+    """Wave part of S and D (G~ = -G/(4 pi)) reduced to the azimuthal modes: for mode m,
+    sum over sectors d of the strip block C_d times exp(2 pi i m d/N). The strip is
+    mirror-symmetric about its mid-plane, so C_{N-d} = C_d: only d <= N/2 is computed and
+    weighted with 2 cos(2 pi m d/N) (1 and (-1)^m for d = 0 and d = N/2).
 
-    With N > 1 sectors the strip is mirror-symmetric about its mid-plane, so sector d and
-    sector N - d give the same entries: only d <= N/2 is computed."""
+    Quadrature of the wave part: centroid rule far, 2x2 Gauss within NEAR panel sizes or
+    where K*size > 0.25 near the surface, 4x4 Gauss where K*size > 1. Finite depth adds
+    sum_k coef[k] (ES, ED)[k] (the fitted basis terms); the deep-water 2K/r1 term of the
+    z-derivative is added by the caller (exact image integral)."""
     M = fc.shape[0]
     P = cents.shape[0]
     Ms = P // N
-    S = np.empty((M, P), dtype=np.complex128)
-    D = np.empty((M, P), dtype=np.complex128)
+    nm = modes.shape[0]
+    Sm = np.zeros((nm, M, Ms), dtype=np.complex128)
+    Dm = np.zeros((nm, M, Ms), dtype=np.complex128)
     f = -1.0 / (4.0 * math.pi)
     deep = math.isinf(depth)
     kq = K if deep else max(K, m0)
     nd = N // 2 + 1 if N > 1 else 1
+    wgt = np.empty((nd, nm))
+    for sec in range(nd):
+        for k in range(nm):
+            cs = math.cos(2.0 * math.pi * modes[k] * sec / N)
+            wgt[sec, k] = f * (cs if (sec == 0 or 2 * sec == N) else 2.0 * cs)
     for i in prange(M):
         x, y, z = fc[i, 0], fc[i, 1], fc[i, 2]
         for p in range(nd * Ms):
@@ -146,27 +154,22 @@ def _wave_block(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0,
                     g, gr, gz = green.finite_pole(R, z, qz, depth, m0, c, T)
                 s += w * g
                 d += w * (gr * drdn + gz * fn[i, 2])
-            if deep:
-                d += 2.0 * K * S1[i, p] * fn[i, 2]
             for k in range(coef.shape[0]):
                 s += coef[k] * ES[k, i, p]
                 d += coef[k] * ED[k, i, p]
-            S[i, p] = f * (S0[i, p] + s)
-            D[i, p] = f * (D0[i, p] + d)
-            if N > 1:
-                sec = p // Ms
-                if 0 < sec and N - sec != sec:
-                    pm = (N - sec) * Ms + p % Ms
-                    S[i, pm] = S[i, p] - f * S0[i, p] + f * S0[i, pm]
-                    D[i, pm] = D[i, p] - f * D0[i, p] + f * D0[i, pm]
-    return S, D
+            sec = p // Ms
+            j = p - sec * Ms
+            for k in range(nm):
+                Sm[k, i, j] += wgt[sec, k] * s
+                Dm[k, i, j] += wgt[sec, k] * d
+    return Sm, Dm
 
 
 @njit(cache=True, parallel=True)
 def _basis_block(fc, fn, cents, areas, sizes, gpts, gw, depth, beta, b, N):
     """Integrals over the panels of the finite-depth basis terms (green.finite_basis) and
     their n_x-derivatives: ES, ED (1 + len(b), M, P') for the first P' = (N//2 + 1) sectors
-    (the others are their mirror images, see _wave_block)."""
+    (the others are their mirror images, see _wave_modes)."""
     M = fc.shape[0]
     P = cents.shape[0]
     Ms = P // N
@@ -231,11 +234,15 @@ class Problem:
         self.weights = self.nvec * m.areas * self.body  # n_j dS
         self.gauss_weights = m.gauss_weights * self.body[:, None]
         self.nvec_gauss = generalised_normals(m, self.ref, self.dofs, points=m.gauss_points) * self.gauss_weights
-        self.rankine = self._rankine("wave")
+        self.rankine = self._reduce(*self._rankine("wave"))
         if not math.isinf(self.depth):
             _, _, beta, _, b = green.finite_depth_fit(1.0, self.depth, self.g)  # beta, b: depth only
             self.basis = _basis_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points,
                                       m.gauss_weights, self.depth, beta, b, N)
+
+    def _reduce(self, *blocks):
+        """Mode matrices {m: [sum_d C_d exp(2 pi i m d/N) for each (M, P) block]}."""
+        return {m: [self._mode_matrix(C, m) for C in blocks] for m in self.modes}
 
     def _rankine(self, kind):
         """Sum of the exactly integrated Rankine terms, and the free-surface image alone."""
@@ -261,9 +268,10 @@ class Problem:
         s = np.arange(N)
         return {m: np.einsum("...sj,s->...j", bb, np.exp(-2j * np.pi * m * s / N) / N) for m in modes}
 
-    def pair(self, S, D, rhs, weights):
+    def pair(self, mats, rhs, weights):
         """I[r, w] = sum_p phi_r[p] weights[w, p], phi_r the potential for normal velocity
-        rhs[r] (lid rows 0). Exact when rhs or weights lie in self.modes."""
+        rhs[r] (lid rows 0), from the mode matrices mats {m: (S_m, D_m)}. Exact when rhs or
+        weights lie in self.modes."""
         N = self.N
         neg = [(-m) % N for m in self.modes]
         bm = self._modes_of(np.asarray(rhs), self.modes)
@@ -271,33 +279,42 @@ class Problem:
         I = np.zeros((rhs.shape[0], weights.shape[0]), dtype=complex)
         eye = 0.5 * np.eye(self.M)
         for m, mn in zip(self.modes, neg):
-            sig = np.linalg.solve(self._mode_matrix(D, m) + eye, bm[m].T)  # (M, nr)
-            phi = self._mode_matrix(S, m) @ sig
+            Sm, Dm = mats[m]
+            sig = np.linalg.solve(Dm + eye, bm[m].T)  # (M, nr)
             # sum_s sum_i phi_(s,i) w_(s,i) = N sum_m sum_i phi_m,i w_{-m},i
-            I += N * phi.T @ wm[mn].T
+            I += N * (Sm @ sig).T @ wm[mn].T
         return I
 
     # --- matrices --------------------------------------------------------------------------
     def matrices(self, omega):
-        """S and D (M, P) complex for one frequency (G~ = -G/(4 pi))."""
+        """Mode matrices {m: (S_m, D_m)} (M, M) for one frequency (G~ = -G/(4 pi))."""
         m = self.mesh
         T = green.deep_table()
         K = omega**2 / self.g
-        S0, D0, S1 = self.rankine
         m0 = c = 0.0
         coef, ES, ED = _NO_BASIS
         if not math.isinf(self.depth):
             m0, c, _, a, _ = green.finite_depth_fit(omega, self.depth, self.g)
             coef = np.concatenate([[2 * K - c], a])
             ES, ED = self.basis
-        return _wave_block(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points, m.gauss_weights,
-                           m.gauss4_points, m.gauss4_weights, K, self.depth, m0, c, T, S0, D0, S1, self.N, coef, ES, ED)
+        modes = np.array(self.modes, dtype=np.int64)
+        Sw, Dw = _wave_modes(self.fc, self.fn, m.centroids, m.areas, m.sizes, m.gauss_points, m.gauss_weights,
+                             m.gauss4_points, m.gauss4_weights, K, self.depth, m0, c, T, self.N, modes, coef, ES, ED)
+        f = -1.0 / (4 * np.pi)
+        out = {}
+        for k, mode in enumerate(self.modes):
+            S0, D0, S1 = self.rankine[mode]
+            D = f * D0 + Dw[k]
+            if math.isinf(self.depth):
+                D = D + f * 2.0 * K * S1 * self.fn[:, 2:3]
+            out[mode] = (f * S0 + Sw[k], D)
+        return out
 
     def matrices_inf(self):
-        """S and D for omega -> infinity (phi = 0 on z = 0)."""
+        """Mode matrices for omega -> infinity (phi = 0 on z = 0)."""
         S, D, _ = self._rankine("inf")
         f = -1.0 / (4 * np.pi)
-        return f * S, f * D
+        return {m: (f * Sm, f * Dm) for m, (Sm, Dm) in self._reduce(S, D).items()}
 
     # --- incident wave -------------------------------------------------------------------
     def incident(self, omega, heading):
@@ -327,24 +344,23 @@ class Problem:
     # --- one frequency -------------------------------------------------------------------
     def frequency(self, omega, headings, haskind=False):
         """A[j, k], B[j, k], Froude-Krylov and diffraction forces [heading, j] at omega."""
-        S, D = self.matrices(omega)
-        I = self.pair(S, D, self.nvec, self.weights)  # I[k, j] = int phi_k n_j dS
+        mats = self.matrices(omega)
+        I = self.pair(mats, self.nvec, self.weights)  # I[k, j] = int phi_k n_j dS
         out = {"A": -self.rho * I.real.T, "B": omega * self.rho * I.imag.T}
         if len(headings):
             inc = [self.incident(omega, b) for b in headings]
             dn = np.array([x[0] for x in inc])
             fk = np.array([x[1] for x in inc])
-            Id = self.pair(S, D, -dn, self.weights)
+            Id = self.pair(mats, -dn, self.weights)
             out["FK"] = 1j * omega * self.rho * fk
             out["DIF"] = 1j * omega * self.rho * Id
             if haskind:  # X_j = i w rho int (phi_0 n_j - phi_j d phi_0/dn) dS
-                Ih = self.pair(S, D, self.nvec, dn * self.mesh.areas)  # [j, heading]
+                Ih = self.pair(mats, self.nvec, dn * self.mesh.areas)  # [j, heading]
                 out["HASKIND"] = 1j * omega * self.rho * (fk - Ih.T)
         return out
 
     def infinite_frequency(self):
-        S, D = self.matrices_inf()
-        I = self.pair(S, D, self.nvec, self.weights)
+        I = self.pair(self.matrices_inf(), self.nvec, self.weights)
         return -self.rho * I.real.T
 
 
