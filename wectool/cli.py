@@ -127,6 +127,13 @@ def _cmd_bem(args) -> int:
     return 0
 
 
+def _cmd_study(args) -> int:
+    from .study import run_study
+
+    run_study(args.scene, out=args.out, sph=not args.no_sph)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wectool",
@@ -135,6 +142,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"wectool {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
+
+    p = sub.add_parser("study", help="the design study: BEM, SPH radiation run, viscous correction, gain study, "
+                       "design sweep, speed vs accuracy -> report.md + PNG")
+    p.add_argument("scene", help="study scene file (TOML), e.g. examples/wavebot.toml")
+    p.add_argument("--out", help="output folder (default: the scene's run.output)")
+    p.add_argument("--no-sph", action="store_true", help="skip the SPH run (and so the correction)")
+    p.set_defaults(func=_cmd_study)
 
     p = sub.add_parser("info", help="print a scene's device, hydrostatics, PTO and waves")
     p.add_argument("scene", help="scene file (TOML)")

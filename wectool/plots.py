@@ -85,3 +85,77 @@ def gain_contour(study, path, title: str = "") -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)
+
+
+def impedance_bode(freq_hz, curves: dict, path, points: dict | None = None, title: str = "") -> Path:
+    """Bode plot of impedances: |Zi| [N s/m] and phase [deg] over f [Hz]; ``curves`` maps a
+    label to Zi on ``freq_hz``, ``points`` a label to (f [Hz], Zi) measured points."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
+    for label, zi in curves.items():
+        ax[0].semilogy(freq_hz, np.abs(zi), label=label)
+        ax[1].plot(freq_hz, np.degrees(np.angle(zi)), label=label)
+        ax[2].plot(freq_hz, np.real(zi), label=label)
+    for label, (f, zi) in (points or {}).items():
+        f, zi = np.atleast_1d(f), np.atleast_1d(zi)
+        ax[0].semilogy(f, np.abs(zi), "o", label=label)
+        ax[1].plot(f, np.degrees(np.angle(zi)), "o", label=label)
+        ax[2].plot(f, np.real(zi), "o", label=label)
+    ax[0].set_ylabel("|Zi| [N s/m]")
+    ax[1].set_ylabel("phase Zi [deg]")
+    ax[1].axhline(0.0, color="k", lw=0.5)
+    ax[2].set_ylabel("Re Zi [N s/m]")
+    ax[2].set_xlabel("f [Hz]")
+    ax[0].legend(fontsize=8)
+    ax[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def design_sweep_chart(points: dict, results: dict, x: str, group: str, path, title: str = "") -> Path:
+    """Best absorbed power [W] and resonance [Hz] of each design against hull parameter
+    ``x``, one line per value of parameter ``group``."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    for g in np.unique(points[group]):
+        sel = points[group] == g
+        order = np.argsort(points[x][sel])
+        xs = points[x][sel][order]
+        ax[0].plot(xs, results["best_power"][sel][order], "o-", label=f"{group} = {g:g}")
+        ax[1].plot(xs, results["resonance_hz"][sel][order], "o-", label=f"{group} = {g:g}")
+    ax[0].set_ylabel("best mean absorbed power [W]")
+    ax[1].set_ylabel("resonance [Hz]")
+    for a in ax:
+        a.set_xlabel(f"{x} [m]")
+        a.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def speed_accuracy(rows, path, title: str = "") -> Path:
+    """Runtime (log x) against error (log y), one marker per method and setting; rows are
+    wectool.speedaccuracy.Row. Filled: amplitude error; open: 1 - d1."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    markers = {}
+    for r in rows:
+        m = markers.setdefault(r.method, "osD^vP*X"[len(markers) % 8])
+        color = f"C{list(markers).index(r.method)}"
+        for value, filled in ((r.amplitude_error, True), (r.one_minus_d1, False)):
+            if np.isfinite(value) and value > 0:
+                ax.loglog(r.runtime, value, m, color=color, mfc=color if filled else "none", ms=8)
+        ax.annotate(f"{r.method}: {r.setting}", (r.runtime, max(r.amplitude_error, 1e-6)), fontsize=7,
+                    xytext=(4, 4), textcoords="offset points")
+    ax.set_xlabel("runtime [s]")
+    ax.set_ylabel("error against the reference [-] (filled: amplitude, open: 1 - d1)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", lw=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)

@@ -18,7 +18,8 @@ allowed. Sections and keys (defaults in brackets)::
     [tank]   depth [m] or "inf" [inf]
     [bem]    f_min [0.2], f_max [1.2] Hz, n_freq [51], panel_size [0.05 m], lid [true]
     [run]    duration [s], dt [0.01 s], ramp_time [0 s], initial_heave [0 m], output [runs/NAME]
-    [sph]    free-form; validated by the SPH tank builder
+    [sph]    free-form; validated by the SPH tank builder (wectool.sph.wec)
+    [study]  free-form; validated by the design study (wectool.study)
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ from .waves import IrregularWave, RegularWave
 
 TESTS = ("free_decay", "forced_radiation", "fixed_body_waves", "moving_body_waves")
 METHODS = ("bem", "frequency", "cummins", "sph")
-SECTIONS = ("scene", "device", "pto", "force", "waves", "tank", "bem", "run", "sph")
+SECTIONS = ("scene", "device", "pto", "force", "waves", "tank", "bem", "run", "sph", "study")
 
 
 @dataclass(frozen=True)
