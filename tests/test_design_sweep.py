@@ -86,3 +86,20 @@ def test_sweep_killed_and_resumed_matches_uninterrupted(tmp_path):
     full = design_sweep(pts, s, tmp_path / "full.h5", executor="serial", progress=False)
     for key in full:
         assert np.array_equal(full[key], resumed[key], equal_nan=True), key
+
+
+def test_best_regular_wave_power_reaches_the_heave_absorption_limit(tmp_path):
+    """Falnes: an axisymmetric heaving body absorbs at most J/k in a regular wave (capture
+    width lambda/2pi), whatever its shape; the best PI gains reach that limit."""
+    from wectool.waves import group_velocity, wavenumber
+
+    H, T, depth = 0.11, 1.58, 2.0
+    w = 2 * math.pi / T
+    limit = 1000 * 9.81 * H**2 / 8 * float(group_velocity(w, depth)) / float(wavenumber(w, depth))
+    settings = SweepSettings(n_freq=21, panel_size=0.12, depth=depth, cache=str(tmp_path), nk=161, nb=161,
+                             waves={"type": "regular", "height": H, "period": T}, k_range=(-15000, 15000),
+                             b_range=(-4000, -100))
+    for point in ((0.88, 0.16, 0.37, 0.35, 858.0), (1.1, 0.1, 0.3, 0.3, math.nan)):
+        best = evaluate_design(point, settings)["best_power"]
+        assert best <= limit * 1.005
+        assert best == pytest.approx(limit, rel=0.02), point

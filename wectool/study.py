@@ -199,11 +199,12 @@ def run_study(path, out=None, sph: bool = True) -> Path:
         study.save(out / f"gains_{label}.h5")
         gain_pngs[label] = plots.gain_contour(study, out / f"gains_{label}.png", f"{scene.name}: {label} model")
 
-    log.step("design sweep")
+    log.step("design sweep (JONSWAP sea state: in a regular wave every optimally controlled heaving float of "
+             "revolution absorbs the same J/k)")
     pts = grid_points(**opts.sweep)
     settings = SweepSettings(f_min=bem.f_min, f_max=bem.f_max, n_freq=opts.sweep_n_freq, depth=scene.depth,
                              panel_size=opts.sweep_panel_size,
-                             waves={"type": "regular", "height": scene.waves.height, "period": scene.waves.period},
+                             waves={"type": "jonswap", "hs": scene.waves.height, "tp": scene.waves.period, "gamma": 3.3},
                              nk=opts.gains[0], nb=opts.gains[1], k_range=(k[0], k[-1]), b_range=(b[0], b[-1]),
                              correction=str(corr_path) if corr_path else None)
     t0 = time.perf_counter()
@@ -214,7 +215,9 @@ def run_study(path, out=None, sph: bool = True) -> Path:
             + f" -> {np.nanmax(res['best_power']):.3g} W")
     axes = [p for p in opts.sweep if len(opts.sweep[p]) > 1] + ["radius", "wall_draft"]
     sweep_png = plots.design_sweep_chart(pts, res, axes[0], axes[1] if axes[1] != axes[0] else axes[2],
-                                         out / "sweep.png", "design sweep (corrected model, best PI gains)")
+                                         out / "sweep.png", f"design sweep in a JONSWAP sea (Hs = {scene.waves.height:g} m, "
+                                         f"Tp = {scene.waves.period:g} s), best PI gains, "
+                                         + ("SPH-corrected model" if corr_path else "uncorrected model"))
 
     log.step("speed against accuracy on Case130")
     from .speedaccuracy import Row, bem_rows, fast_rows
