@@ -48,10 +48,11 @@ def test_bad_sph_keys_name_the_field(table, field):
     assert exc.value.field == field
 
 
-def test_wave_tests_are_refused_clearly(tmp_path):
-    scene = wectool.load_scene(EXAMPLES / "case004_fixed.toml")
-    with pytest.raises(wectool.SceneError, match="wave tank"):
-        run_scene(scene, tmp_path, progress=False)
+def test_deep_water_wave_tank_is_refused_clearly(tmp_path):
+    raw = {"scene": {"name": "t", "test": "fixed_body_waves", "method": "sph"},
+           "waves": {"type": "regular", "height": 0.09, "period": 1.54}, "tank": {"depth": "inf"}}
+    with pytest.raises(wectool.SceneError, match="finite depth"):
+        run_scene(scene_from_dict(raw), tmp_path, progress=False)
 
 
 def test_example_scenes_validate():
@@ -88,3 +89,28 @@ def test_case130_quick_against_linear_model(tmp_path):
           f"{attrs['particle_steps_per_s']:.3g} particle-steps/s; paper dp = 3 cm: "
           f"{paper['particles'] * paper['steps'] / (paper['runtime_h'] * 3600):.3g} particle-steps/s")
     assert attrs["d1_z"] > 0.8 and attrs["d1_v"] > 0.8
+
+
+def test_wave_tank_layout_follows_the_study():
+    """Float one wavelength from the paddle, phase referenced at the float, half domain with
+    mirror planes at y = 0 and y = width/2, transverse strip and beach damping."""
+    from wectool.sph import Settings
+    from wectool.sph.damping import DampingZone
+    from wectool.sph.tank import wave_tank
+    from wectool.sph.wavemaker import Piston
+
+    scene = wectool.load_scene(EXAMPLES / "case149_closed_loop.toml")
+    wave = scene.waves
+    tk = wave_tank(scene.device, wave, Settings(dim=3, dp=0.2, coefsound=3.0, h_water=2.0), forces=(scene.pto,))
+    body = tk.bodies[0]
+    assert body.center_of_gravity[0] == pytest.approx(wave.length, abs=0.1)
+    assert body.dofs == ("heave",) and body.forces == (scene.pto,) and body.fraction == 0.5
+    piston = next(h for h in tk.hooks if isinstance(h, Piston))
+    k = 2 * math.pi / wave.length
+    assert piston.amplitude[0] * np.exp(-1j * k * body.center_of_gravity[0]) == pytest.approx(wave.amplitude)
+    assert [(p.axis, p.position) for p in tk.symmetry] == [(1, 0.0), (1, pytest.approx(2.6))]
+    zones = [h for h in tk.hooks if isinstance(h, DampingZone)]
+    assert sorted(z.factor for z in zones) == [(0.0, 1.0, 0.0), (1.0, 0.0, 1.0)]
+    pts = tk.case.groups["body"][0]
+    assert np.all(pts[:, 1] >= 0) and abs(pts[:, 0].mean() - body.center_of_gravity[0]) < 0.2
+    assert np.all(tk.case.fluid[0][0][:, 0] > 0)  # no water behind the paddle

@@ -218,10 +218,12 @@ class RigidBody:
         self._id0 = 0
 
     @classmethod
-    def from_device(cls, device: Device, group: str = "body", *, offset=(0.0, 0.0, 0.0),
-                    forces=(), fraction: float = 1.0, dofs=None, prescribed=None) -> "RigidBody":
-        """The Device's mass, centre of gravity, inertia and DOFs (``dofs`` overrides)."""
-        return cls(group, device.mass, device.center_of_gravity, device.inertia,
+    def from_device(cls, device: Device, group: str = "body", *, position=(0.0, 0.0, 0.0),
+                    offset=(0.0, 0.0, 0.0), forces=(), fraction: float = 1.0, dofs=None,
+                    prescribed=None) -> "RigidBody":
+        """The Device's mass, centre of gravity, inertia and DOFs (``dofs`` overrides), its
+        body frame at ``position`` [m] in the tank at the design position."""
+        return cls(group, device.mass, device.center_of_gravity + np.asarray(position, float), device.inertia,
                    dofs=device.dofs if dofs is None else tuple(dofs), forces=tuple(forces),
                    offset=np.asarray(offset, float), fraction=fraction, gravity=device.g,
                    prescribed=prescribed)

@@ -34,6 +34,7 @@ from .settings import Settings
 
 RADIATION_DEPTH, RADIATION_PLAN = 1.5, 7.2  # [m], the study's tank
 SIDE_DAMPING, BOTTOM_DAMPING = 0.60, 0.20  # [m]
+WAVE_WIDTH, TRANSVERSE_DAMPING = 5.23, 0.40  # [m], the study's wave tank
 
 
 @dataclass
@@ -71,19 +72,20 @@ def uncompressed_height(a: float, depth: float) -> float:
     return ((1.0 + 6.0 * a * depth / 7.0) ** (7.0 / 6.0) - 1.0) / a
 
 
-def still_water(settings: Settings, depth: float, lo_xy, hi_xy, solid=None, top: float = 0.0):
+def still_water(settings: Settings, depth: float, lo_xy, hi_xy, solids=(), top: float = 0.0):
     """Fluid at rest over [lo_xy, hi_xy] whose free surface settles at z = 0, its floor and
-    the particles of a solid standing in it, all on one lattice (spacing dp everywhere
-    across the fluid-solid contact, as in DualSPHysics' GenCase; the mDBC ghosts carry
-    the exact geometry).
+    the particles of the solids standing in it, all on one lattice (spacing dp everywhere
+    across fluid-solid contacts, as in DualSPHysics' GenCase; the mDBC ghosts carry the
+    exact geometry).
 
     The lattice is the uncompressed one; a point at lattice height z sits, once the fluid is
     compressed hydrostatically, at zc = z_f + C(s - z_f) - C(s - z) (C:
     :func:`compressed_height`, s the uncompressed surface; zc = z - s above it). Fluid and
-    solid are told apart at zc; the fluid is returned uncompressed (the generator compresses
-    it for the hydrostatic ``surface`` s), the solid's particles at zc. ``top`` [m]: highest
-    solid point to generate. Returns a dict: fluid, surface, floor, floor_ghost, solid,
-    solid_ghost, z_floor.
+    solids are told apart at zc; the fluid is returned uncompressed (the generator
+    compresses it for the hydrostatic ``surface`` s), each solid's particles (inside it,
+    within the boundary thickness of its surface) at zc, with their ghost vectors. ``top``
+    [m]: highest solid point to generate. Returns a dict: fluid, surface, floor,
+    floor_ghost, solids [(points, ghosts) per solid], z_floor.
     """
     s, dim = settings, settings.dim
     dp = s.dp
@@ -98,19 +100,17 @@ def still_water(settings: Settings, depth: float, lo_xy, hi_xy, solid=None, top:
     below = pts[:, 2] <= surface
     zc[:, 2] = np.where(below, z_f + compressed_height(a, surface - z_f)
                         - compressed_height(a, np.maximum(surface - pts[:, 2], 0.0)), pts[:, 2] - surface)
-    out = {"surface": surface, "z_floor": z_f}
-    if solid is not None:
+    out = {"surface": surface, "z_floor": z_f, "solids": []}
+    free = np.ones(len(pts), bool)  # not yet claimed by a solid (the first one wins)
+    for solid in solids:
         d = solid.sdf(zc)
-        inside = (d < 0) & (d > -thick)
-        out["solid"] = zc[inside]
-        ghost = 2.0 * (solid.closest_surface(zc[inside]) - zc[inside])
+        x = zc[free & (d < 0) & (d > -thick)]
+        ghost = 2.0 * (solid.closest_surface(x) - x)
         if dim == 2:
             ghost[:, 1] = 0.0
-        out["solid_ghost"] = ghost
-        fluid = below & (d >= 0)
-    else:
-        fluid = below
-    out["fluid"] = pts[fluid]
+        out["solids"].append((x, ghost))
+        free &= d >= 0
+    out["fluid"] = pts[below & free]
     floor = lattice((lo_xy[0], lo_xy[1], z_f - thick), (hi_xy[0], hi_xy[1], z_f), dp, dim, origin)
     ghost = np.zeros_like(floor)
     ghost[:, 2] = 2.0 * (z_f - floor[:, 2])
@@ -134,14 +134,15 @@ def calm_tank(settings: Settings, depth: float, half_width: float, *, body_shape
     length = round(half_width / dp) * dp
     hi_xy = (length, length if dim == 3 else 0.0)
     top = 0.0 if body_shape is None else max(float(_top(body_shape)), 0.0) + dp
-    w = still_water(s, depth, (0.0, 0.0), hi_xy, solid=body_shape, top=top)
+    w = still_water(s, depth, (0.0, 0.0), hi_xy, solids=() if body_shape is None else (body_shape,), top=top)
     case = Case(dim=dim, dp=dp)
     case.add_boundary("floor", w["floor"], w["floor_ghost"])
     bodies = []
     if body_shape is not None:
-        if len(w["solid"]) == 0:
+        pts, ghost = w["solids"][0]
+        if len(pts) == 0:
             raise SceneError("sph.dp", f"{dp:g} m is too coarse for the body: no particle inside its hull")
-        case.add_boundary(body.group, w["solid"], w["solid_ghost"])
+        case.add_boundary(body.group, pts, ghost)
         bodies.append(body)
     case.add_fluid(w["fluid"], surface=w["surface"])
     symmetry = [Symmetry(0, 0.0, 1), Symmetry(0, length, -1)]
@@ -187,6 +188,87 @@ def radiation_tank(device, settings: Settings, *, forces=(), initial_heave: floa
                      side_damping=side_damping, bottom_damping=bottom_damping)
     tank.description = f"radiation tank ({device.name}): " + tank.description
     return tank
+
+
+def wave_tank(device, wave, settings: Settings, *, forces=(), fixed: bool = False,
+              width: float = WAVE_WIDTH, strip: float = TRANSVERSE_DAMPING, beach_slope: float = 0.5,
+              absorb: bool = True, ramp: float | None = None) -> Tank:
+    """The study's wave tank, halved by a symmetry plane y = 0 along the wave direction.
+
+    Layout (x down-wave, L = wavelength of the peak component, h = ``wave.depth``):
+    piston (group "piston", first order + AWAS, :class:`wavemaker.Piston`) with its face
+    at x = 0; the float (group "body") centred at x_b = L, one wavelength down-wave;
+    beach toe at x_t = x_b + R + L/2 (R: float radius), a 1:``1/beach_slope`` slope up to
+    above the crests with a damping zone (x and z velocities) over L/2 from the toe; the
+    periodic sides of the full tank (``width``, 5.23 m in the study) become a mirror plane
+    at y = width/2 (see the module doc) with a ``strip`` [m] wide damping strip of the
+    transverse velocity. The wave's phase is referenced at the float (x = x_b), as in the
+    fast model. ``fixed``: the float is held at its design position (its force is
+    measured); otherwise it heaves under ``forces``.
+    """
+    from .damping import Slope
+    from .generator import Box
+    from .output import Probe
+    from .wavemaker import Piston
+
+    from ..waves import IrregularWave, RegularWave, wavenumber
+
+    s, dp = settings, settings.dp
+    if s.dim != 3:
+        raise SceneError("sph.dim", "the wave tank of a float is 3D (half domain)")
+    depth = wave.depth
+    if not math.isfinite(depth):
+        raise SceneError("tank.depth", "the SPH wave tank needs a finite depth")
+    if isinstance(wave, RegularWave):
+        omega, amp = np.array([wave.omega]), np.array([wave.amplitude])  # complex, with its phase
+    elif isinstance(wave, IrregularWave):
+        omega, amp = np.asarray(wave.omega, float), np.asarray(wave.amplitudes, complex)
+    else:
+        raise SceneError("waves", f"{type(wave).__name__}: expected a regular or irregular wave")
+    k = wavenumber(omega, depth, wave.g)
+    length = 2 * math.pi / float(k[np.argmax(np.abs(amp))])
+    snap = lambda x: dp * round(x / dp)  # noqa: E731
+    x_b = snap(length)
+    period = 2 * math.pi / float(omega[np.argmax(np.abs(amp))])
+    # phases at the float (x = x_b), as in the fast model: a_n(x = 0) = a_n exp(+i k_n x_b)
+    piston = Piston("piston", 0.0, omega, amp * np.exp(1j * k * x_b), depth, absorb=absorb,
+                    ramp=2.0 * period if ramp is None else ramp, g=wave.g)
+    radius = device.hull.max_radius
+    half = snap(width / 2)
+    x_toe = snap(x_b + radius + 0.5 * length)
+    thick = layers_for(s.h, dp)
+    crest = float(np.abs(amp).sum())
+    top = snap(max(device.hull.z_top, 4.0 * crest) + 2 * dp)
+    x_end = snap(x_toe + (depth + top) / beach_slope)
+    x_lo = -dp * math.ceil((thick + 2.0 * piston.max_excursion + 2 * dp) / dp)
+    hull = hull_shape(device.hull, (x_b, 0.0, 0.0))
+    pad = Box((x_lo - 10.0, -10.0 - half, -depth - 10.0), (0.0, 10.0 + 2 * half, top + 10.0))
+    slope = Slope(x_toe, -depth, beach_slope)
+    w = still_water(s, depth, (x_lo, 0.0), (x_end, half), solids=(pad, hull, slope), top=top)
+    (pad_x, pad_g), (body_x, body_g), (beach_x, beach_g) = w["solids"]
+    case = Case(dim=3, dp=dp)
+    seen = w["floor"][:, 0] < x_toe + thick / beach_slope + dp  # the beach covers the rest
+    case.add_boundary("floor", w["floor"][seen], w["floor_ghost"][seen])
+    case.add_boundary("piston", pad_x, pad_g)
+    case.add_boundary("beach", beach_x, beach_g)
+    body = RigidBody.from_device(device, "body", position=(x_b, 0.0, 0.0), forces=() if fixed else forces, fraction=0.5,
+                                 dofs=() if fixed else ("heave",))
+    case.add_boundary("body", body_x, body_g)
+    case.add_fluid(w["fluid"], surface=w["surface"])
+    z_f = w["z_floor"]
+    hooks = [piston,
+             DampingZone((x_toe, 0.0, 0.0), (1.0, 0.0, 0.0), 0.5 * length, factor=(1.0, 0.0, 1.0)),
+             DampingZone((0.0, half - strip, 0.0), (0.0, 1.0, 0.0), strip, factor=(0.0, 1.0, 0.0))]
+    margin = 4.0 * s.h
+    lo = np.array([x_lo - margin, -margin, z_f - thick - margin])
+    hi = np.array([x_end + margin, half + margin, top + margin])
+    probes = [Probe("eta_side", "elevation", (x_b, half - strip, 0.0))]
+    nf, nb = len(w["fluid"]), sum(len(g[0]) for g in case.groups.values())
+    desc = (f"wave tank ({device.name}, {'fixed' if fixed else 'heaving'}): half domain y in [0, {half:g}] m, "
+            f"x in [{x_lo:.3g}, {x_end:.3g}] m, float at x = {x_b:g} m (one wavelength {length:.3g} m), "
+            f"beach toe {x_toe:g} m, depth {-z_f:.4g} m, dp = {dp:g} m: {nf} fluid + {nb} boundary particles")
+    return Tank(case, s, (lo, hi), symmetry=[Symmetry(1, 0.0, 1), Symmetry(1, half, -1)], hooks=hooks,
+                probes=probes, bodies=[body], description=desc)
 
 
 def damping_hooks(settings: Settings, length: float, z_floor: float, side: float, bottom: float) -> list:

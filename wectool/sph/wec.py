@@ -27,10 +27,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SceneError, check_range
-from .output import SeriesWriter
+from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
 
-# quick: each case under ~15 min wall on the 2-core machine (unloaded); paper: the study's dp.
+# quick: a radiation case in ~15 min wall on the 2-core machine (unloaded; 10 s simulated,
+# 15 s in waves); paper: the study's dp and duration.
 PRESETS = {
     "quick": {"dp": 0.10, "coefsound": 3.0, "max_duration": 10.0},
     "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
@@ -68,7 +69,8 @@ def options(scene) -> SphOptions:
         raise SceneError("sph.preset", f"{preset!r} is not allowed; one of {', '.join(PRESETS)}")
     base = PRESETS[preset]
     dp = check_range("sph.dp", raw.get("dp", base["dp"]), 0.002, 0.5)
-    duration = raw.get("duration", min(scene.run.duration, base["max_duration"]))
+    longest = base["max_duration"] * (1.5 if scene.waves is not None else 1.0)  # waves must arrive
+    duration = raw.get("duration", min(scene.run.duration, longest))
     duration = check_range("sph.duration", duration, 0.0, 1e5, low_open=True)
     threads = raw.get("threads")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
@@ -85,16 +87,19 @@ def options(scene) -> SphOptions:
 
 
 def build_tank(scene, opts: SphOptions):
-    """The tank for a scene and the forces on its float."""
-    from .tank import radiation_tank
+    """The cheapest tank for a scene: the calm radiation tank (quarter domain) without
+    waves, the wave tank (half domain) with them; the float carries the scene's forces."""
+    from .tank import RADIATION_DEPTH, radiation_tank, wave_tank
 
     forces = tuple(f for f in (scene.force, scene.pto) if f is not None)
     if scene.test in ("forced_radiation", "free_decay"):
-        return radiation_tank(scene.device, opts.settings(1.5 if math.isinf(scene.depth) else scene.depth),
-                              forces=forces, initial_heave=scene.run.initial_heave,
-                              depth=1.5 if math.isinf(scene.depth) else scene.depth)
-    raise SceneError("scene.test", f"{scene.test!r}: the SPH wave tank (fixed_body_waves, "
-                     "moving_body_waves) is not built yet; SPH runs forced_radiation and free_decay")
+        depth = RADIATION_DEPTH if math.isinf(scene.depth) else scene.depth
+        return radiation_tank(scene.device, opts.settings(depth), forces=forces,
+                              initial_heave=scene.run.initial_heave, depth=depth)
+    if math.isinf(scene.depth):
+        raise SceneError("tank.depth", "the SPH wave tank needs a finite depth (the study: 2 m)")
+    return wave_tank(scene.device, scene.waves, opts.settings(scene.depth), forces=forces,
+                     fixed=scene.test == "fixed_body_waves", ramp=scene.run.ramp_time or None)
 
 
 class Recorder:
@@ -103,6 +108,7 @@ class Recorder:
 
     def __init__(self, path, sim, bodies, every: float, attrs: dict):
         widths = {f"force/{k}": 3 for k in sim.group_ids}
+        widths.update({f"probe/{pr.name}": KINDS[pr.kind] for pr in sim.probes})
         for b in bodies:
             widths.update(b.widths())
         self.writer = SeriesWriter(path, widths, attrs)
@@ -114,6 +120,7 @@ class Recorder:
         if sim.t < self.next - 1e-12:
             return
         values = {f"force/{k}": v for k, v in sim.forces.items()}
+        values.update({f"probe/{k}": v for k, v in sample(sim, sim.probes).items()})
         for b in self.bodies:
             values.update(b.sample(sim))
         self.writer.append(sim.t, values)
@@ -154,31 +161,71 @@ def fast_prediction(scene, t, hydro=None):
     return ts
 
 
-def compare(series: dict, ts) -> dict:
-    """d1 of SPH heave and velocity against the fast model on the fast model's grid."""
-    from ..metrics import index_of_agreement
+def window_start(scene, tank) -> float:
+    """Start [s] of the comparison window: 0 in calm water; in waves, after the ramp and the
+    wave front's travel from the paddle to the float (group velocity) plus one period."""
+    from ..waves import group_velocity
 
-    z = np.interp(ts.t, series["time"], series["heave"])
-    v = np.interp(ts.t, series["time"], series["heave_velocity"])
-    return {"d1_z": index_of_agreement(z, ts.z), "d1_v": index_of_agreement(v, ts.v)}
+    piston = next((h for h in tank.hooks if hasattr(h, "peak_period")), None)
+    if piston is None:
+        return 0.0
+    x_b = float(tank.bodies[0].center_of_gravity[0])
+    w = 2 * math.pi / piston.peak_period
+    return piston.ramp + x_b / float(group_velocity(w, piston.depth)) + piston.peak_period
 
 
-def plot(series: dict, ts, d1: dict, path, title: str) -> Path:
+def compare(series: dict, ts, fixed: bool, t_start: float = 0.0, frequency: float | None = None) -> dict:
+    """Willmott's d1 of SPH against the fast model over t >= t_start on the fast model's
+    grid: heave z and velocity v of a moving float; for a fixed float the vertical force
+    (minus its mean) against the wave excitation force. With ``frequency`` [Hz] also the
+    harmonic amplitudes (SPH, fast model) of those records."""
+    from ..metrics import harmonic_fit, index_of_agreement
+
+    keep = ts.t >= t_start
+    t = ts.t[keep]
+    if len(t) < 10:
+        return {}
+    pairs = {}
+    if fixed:
+        fz = np.interp(t, series["time"], series["fluid_force"][:, 2])
+        pairs["force"] = (fz - fz.mean(), ts.f_exc[keep])
+    else:
+        pairs["z"] = (np.interp(t, series["time"], series["heave"]), ts.z[keep])
+        pairs["v"] = (np.interp(t, series["time"], series["heave_velocity"]), ts.v[keep])
+        pairs["pto_force"] = (np.interp(t, series["time"], series["pto_force"]), ts.f_pto[keep] + ts.f_ext[keep])
+    out = {}
+    for name, (c, e) in pairs.items():
+        if name != "pto_force":
+            out[f"d1_{name}"] = index_of_agreement(c, e)
+        if frequency is not None:
+            out[f"amplitude_{name}_sph"] = abs(harmonic_fit(t, c, frequency))
+            out[f"amplitude_{name}_fast"] = abs(harmonic_fit(t, e, frequency))
+    return out
+
+
+def plot(series: dict, ts, d1: dict, path, title: str, fixed: bool = False, t_start: float = 0.0) -> Path:
     from ..plots import _pyplot
 
     plt = _pyplot()
     fig, ax = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
     t = series["time"]
-    for k, (name, label) in enumerate((("heave", "z [m]"), ("heave_velocity", "v [m/s]"))):
+    rows = [("heave", "z", "z [m]"), ("heave_velocity", "v", "v [m/s]")]
+    for k, (name, key, label) in enumerate(rows):
         ax[k].plot(t, series[name], label="SPH")
-        if ts is not None:
-            key = "z" if k == 0 else "v"
-            ax[k].plot(ts.t, getattr(ts, key), "--", label=f"Cummins (BEM), d1 = {d1[f'd1_{key}']:.3f}")
+        if ts is not None and not fixed:
+            ax[k].plot(ts.t, getattr(ts, key), "--", label=f"Cummins (BEM), d1 = {d1.get(f'd1_{key}', math.nan):.3f}")
         ax[k].set_ylabel(label)
         ax[k].legend(loc="upper right", fontsize=8)
-    ax[2].plot(t, series["fluid_force"][:, 2] - np.mean(series["fluid_force"][:, 2]),
-               lw=0.8, label="SPH fluid force - mean")
-    ax[2].plot(t, series["pto_force"], lw=0.8, label="PTO / actuator force")
+    fz = series["fluid_force"][:, 2]
+    late = fz[t >= t_start] if np.any(t >= t_start) else fz
+    ax[2].plot(t, fz - late.mean(), lw=0.8, label="SPH vertical fluid force - mean")
+    if ts is not None and fixed:
+        ax[2].plot(ts.t, ts.f_exc, "--", lw=0.8, label=f"BEM excitation, d1 = {d1.get('d1_force', math.nan):.3f}")
+    if np.any(series["pto_force"] != 0):
+        ax[2].plot(t, series["pto_force"], lw=0.8, label="PTO / actuator force (SPH)")
+    if t_start > 0:
+        for a in ax:
+            a.axvline(t_start, color="k", lw=0.5, ls=":")
     ax[2].set_ylabel("force [N]")
     ax[2].set_xlabel("t [s]")
     ax[2].legend(loc="upper right", fontsize=8)
@@ -187,6 +234,18 @@ def plot(series: dict, ts, d1: dict, path, title: str) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)
+
+
+def _frequency(scene) -> float | None:
+    """The single driving frequency [Hz] of a scene, if it has one."""
+    from ..control.pto import MonochromaticForce
+    from ..waves import RegularWave
+
+    if isinstance(scene.force, MonochromaticForce):
+        return scene.force.frequency
+    if isinstance(scene.waves, RegularWave):
+        return 1.0 / scene.waves.period
+    return None
 
 
 def run_scene(scene, out=None, hydro=None, progress: bool = True) -> list:
@@ -223,16 +282,19 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True) -> list:
                                       "particle_steps_per_s": sim.particles.n * sim.steps / max(wall, 1e-9)})
         rec.close()
     series = read_series(h5)
+    fixed = scene.test == "fixed_body_waves"
+    t_start = window_start(scene, tank)
     ts = fast_prediction(scene, series["time"], hydro)
-    d1 = compare(series, ts) if ts is not None else {}
+    d1 = compare(series, ts, fixed, t_start, _frequency(scene)) if ts is not None else {}
     if d1:
         import h5py
 
         with h5py.File(h5, "a") as f:
             f.attrs.update(d1)
+            f.attrs["comparison_start_s"] = t_start
     png = plot(series, ts, d1, out / f"{scene.name}_sph.png",
-               f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})")
+               f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})", fixed, t_start)
     print(f"{scene.name}: {sim.steps} steps in {wall:.0f} s ({sim.particles.n * sim.steps / wall:.3g} "
           f"particle-steps/s); max |z| = {np.max(np.abs(series['heave'])):.4g} m"
-          + "".join(f", {k} = {v:.3f}" for k, v in d1.items()))
+          + "".join(f", {k} = {v:.4g}" for k, v in d1.items()))
     return [h5, png]
