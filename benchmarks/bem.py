@@ -61,7 +61,7 @@ def main(argv=None) -> int:
     dev = wectool.wavebot()
     n_freq = 11 if args.quick else 51
     om = 2 * np.pi * np.linspace(0.2, 1.2, n_freq)
-    sizes = [0.2, 0.1, 0.05] if args.quick else [0.2, 0.14, 0.1, 0.07, 0.05, 0.035]
+    sizes = [0.2, 0.1, 0.05] if args.quick else [0.2, 0.14, 0.1, 0.07, 0.06, 0.05, 0.035]
     finest = 0.035 if args.quick else 0.03
     dense_max = 0.2 if args.quick else 0.14  # no-symmetry runs (dense P x P) for sizes >= this
     solve(dev, om[:2], panel_size=0.3)  # warm-up: load the numba cache and the Green table
@@ -92,14 +92,16 @@ def main(argv=None) -> int:
               + " | ".join(f"{r[0]:8.4f} {r[1]:8.4f} {100 * r[2]:6.2f}% {100 * r[3]:6.2f}%" for r in (row[math.inf], row[2.0]))
               + f" | {dense:>10}")
 
-    conv = max((ps for ps in sizes if max(rows[ps][math.inf][2:4]) < 0.01 and max(rows[ps][2.0][2:4]) < 0.01),
-               default=sizes[-1])
+    ok = [max(rows[ps][math.inf][2:4] + rows[ps][2.0][2:4]) < 0.01 for ps in sizes]
+    # the coarsest mesh that, like every finer one, is within 1 % of the finest
+    conv = next((ps for k, ps in enumerate(sizes) if all(ok[k:])), sizes[-1])
     deep, fin = rows[conv][math.inf], rows[conv][2.0]
     res = {}
     for d in (math.inf, 2.0, 1.5):
         hd = deep[4] if d == math.inf else (fin[4] if d == 2.0 else timed(dev, om, depth=1.5, panel_size=conv)[0])
         res[d] = heave_resonance(hd, 858.0)
-    print(f"\nconverged mesh (A33, B33 within 1 % of the finest, deep and 2 m): panel size {conv} m, "
+    print(f"\nconverged mesh (it and all finer ones within 1 % of the finest in A33, B33, deep and 2 m): "
+          f"panel size {conv} m, "
           f"{deep[4].mesh['panels']} panels ({deep[4].mesh['strip_panels']} per sector x {deep[4].mesh['sectors']} sectors)")
     for d, r in res.items():
         label = "deep" if d == math.inf else f"{d:g} m"
