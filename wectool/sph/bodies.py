@@ -117,7 +117,8 @@ def hull_shape(hull, offset=(0.0, 0.0, 0.0)):
     raise SceneError("device.hull", f"unsupported hull type {type(hull).__name__}")
 
 
-def _shape_bounds(shape):
+def shape_bounds(shape):
+    """(lo, hi) corners [m] of a generator shape's bounding box."""
     if hasattr(shape, "bounds"):
         return shape.bounds()
     from .generator import _bbox  # Box, Cylinder, Mesh
@@ -129,7 +130,7 @@ def hull_layers(shape, dp: float, dim: int, thickness: float, lo=None, hi=None):
     """Boundary particles of a body: lattice points inside ``shape`` within ``thickness``
     [m] of its surface (clipped to the box [lo, hi] when given: symmetry planes) and their
     mDBC ghost vectors 2*(closest surface point - x). Returns (points, ghosts) (m, 3)."""
-    blo, bhi = _shape_bounds(shape)
+    blo, bhi = shape_bounds(shape)
     blo = np.maximum(blo, lo) if lo is not None else blo
     bhi = np.minimum(bhi, hi) if hi is not None else bhi
     x = lattice(blo, bhi, dp, dim)

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SceneError
-from .bodies import RigidBody, hull_shape
+from .bodies import RigidBody, hull_shape, shape_bounds
 from .damping import DampingZone
 from .generator import Case, layers_for, lattice
 from .neighbours import Symmetry
@@ -133,7 +133,7 @@ def calm_tank(settings: Settings, depth: float, half_width: float, *, body_shape
                          f"{depth:g} m deep (need at least 4 particles across each)")
     length = round(half_width / dp) * dp
     hi_xy = (length, length if dim == 3 else 0.0)
-    top = 0.0 if body_shape is None else max(float(_top(body_shape)), 0.0) + dp
+    top = 0.0 if body_shape is None else max(float(shape_bounds(body_shape)[1][2]), 0.0) + dp
     w = still_water(s, depth, (0.0, 0.0), hi_xy, solids=() if body_shape is None else (body_shape,), top=top)
     case = Case(dim=dim, dp=dp)
     case.add_boundary("floor", w["floor"], w["floor_ghost"])
@@ -157,14 +157,6 @@ def calm_tank(settings: Settings, depth: float, half_width: float, *, body_shape
             f"in [0, {length:g}] m (symmetry planes), depth {-z_f:.4g} m, dp = {dp:g} m: "
             f"{nf} fluid + {nb} boundary particles")
     return Tank(case, s, (lo, hi), symmetry=symmetry, hooks=hooks, bodies=bodies, description=desc)
-
-
-def _top(shape) -> float:
-    if hasattr(shape, "bounds"):
-        return shape.bounds()[1][2]
-    from .generator import _bbox
-
-    return _bbox(shape)[1][2]
 
 
 def radiation_tank(device, settings: Settings, *, forces=(), initial_heave: float = 0.0,
