@@ -82,7 +82,7 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
             progress(1)
     a_inf = prob.infinite_frequency() if infinite_frequency else None
     wall = time.perf_counter() - t0
-    khs = hydrostatic_stiffness(device, dofs)
+    khs = hydrostatic_stiffness(device, dofs, mesh)
     summary = mesh.summary()
     summary["volume"] = float(device.hydrostatics().volume)
     prov = {"code": "wectool.bem", "method": "constant-strength source panels, exact Rankine integrals",
@@ -97,19 +97,29 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
                      g=device.g, mesh=summary, provenance=prov)
 
 
-def hydrostatic_stiffness(device, dofs):
-    """Linear hydrostatic stiffness for the requested DOFs (heave, roll, pitch terms)."""
+def hydrostatic_stiffness(device, dofs, mesh=None):
+    """Linear hydrostatic stiffness [dof, dof] about the centre of gravity: heave from the
+    hull's exact waterplane area; roll/pitch and their heave coupling from the waterplane
+    moments, obtained on the panel mesh by the divergence theorem (int_wp f dA =
+    -int_body f n_z dS for f = x, y, x^2, y^2, xy), so any hull shape works."""
     hs = device.hydrostatics()
     rho_g = device.rho * device.g
     K6 = np.zeros((6, 6))
     K6[2, 2] = hs.stiffness
-    if any(d in dofs for d in ("roll", "pitch")):
-        # roll/pitch: rho g (I_wp + V z_b) - m g z_g, waterplane second moment from its area
-        # (circular waterplane of the axisymmetric hull); coupling heave-pitch vanishes there
-        awp = hs.waterplane_area
-        i_wp = awp**2 / (4 * np.pi)
-        gm = rho_g * (i_wp + hs.volume * hs.center_of_buoyancy[2]) - device.mass * device.g * device.center_of_gravity[2]
-        K6[3, 3] = K6[4, 4] = gm
+    if mesh is not None and any(d in dofs for d in ("roll", "pitch", "yaw")):
+        body = ~mesh.is_lid
+        p = mesh.gauss_points[body] - device.center_of_gravity
+        w = -(mesh.gauss_weights[body] * mesh.normals[body, 2:3])  # dA of the waterplane
+        x, y = p[..., 0], p[..., 1]
+        sx, sy = np.sum(w * x), np.sum(w * y)
+        ixx, iyy, ixy = np.sum(w * y * y), np.sum(w * x * x), np.sum(w * x * y)
+        zb = hs.center_of_buoyancy[2] - device.center_of_gravity[2]
+        # moments about the centre of gravity: rho g (I_wp + V z_b) - m g z_g, z_g = 0 here
+        K6[3, 3] = rho_g * (ixx + hs.volume * zb)
+        K6[4, 4] = rho_g * (iyy + hs.volume * zb)
+        K6[3, 4] = K6[4, 3] = -rho_g * ixy
+        K6[2, 3] = K6[3, 2] = rho_g * sy
+        K6[2, 4] = K6[4, 2] = -rho_g * sx
     idx = [DOF_NAMES.index(d) for d in dofs]
     return K6[np.ix_(idx, idx)]
 
