@@ -239,3 +239,32 @@ def test_hydrodata_roundtrip_and_bemio(tmp_path):
         am = f["body1/hydro_coeffs/added_mass/all"][()]
         assert am.shape == (6, 6, 2)
         assert am[2, 2, 0] == pytest.approx(hd.added_mass[0, 0, 0] / dev.rho)
+
+
+def test_pitch_hydrostatic_stiffness_exact_for_a_cylinder():
+    """K55 = rho g (pi a^4/4 + V (z_b - z_g)) about the centre of gravity; K33 = rho g A_wp."""
+    from wectool.bem import hydrostatic_stiffness
+
+    prof = np.array([(0, 0.2), (1.0, 0.2), (1.0, -1.0), (0.0, -1.0)])
+    dev = wectool.Device(wectool.AxisymmetricHull(prof, name="cylinder"), mass=RHO * np.pi,
+                         dofs=("surge", "heave", "pitch"), center_of_gravity=(0, 0, -0.2))
+    K = hydrostatic_stiffness(dev, dev.dofs, panel_mesh(dev.hull, panel_size=0.1))
+    assert K[1, 1] == pytest.approx(RHO * G * np.pi, rel=1e-12)
+    assert K[2, 2] == pytest.approx(RHO * G * (np.pi / 4 + np.pi * (-0.5 + 0.2)), rel=1e-3)
+    assert abs(K[1, 2]) < 1e-6 * K[1, 1] and K[0, 0] == 0
+
+
+def test_cli_bem_writes_hydro_file(tmp_path, capsys):
+    from wectool.cli import main
+
+    scene = tmp_path / "s.toml"
+    scene.write_text('[scene]\nname = "bemtest"\ntest = "forced_radiation"\nmethod = "bem"\n'
+                     '[device]\npreset = "wavebot"\n[force]\nsignal = "monochromatic"\namplitude = 800.0\nfrequency = 0.6\n[tank]\ndepth = 2.0\n'
+                     '[bem]\nf_min = 0.4\nf_max = 0.9\nn_freq = 11\npanel_size = 0.2\nlid = true\n')
+    out = tmp_path / "out.h5"
+    assert main(["bem", str(scene), "--out", str(out), "--bemio", str(tmp_path / "b.h5"), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "heave resonance" in text and "wrote" in text
+    hd = wectool.HydroData.load(out)
+    assert hd.depth == 2.0 and len(hd.omega) == 11 and (tmp_path / "b.h5").is_file()
+    assert main(["bem", str(tmp_path / "missing.toml")]) == 2
