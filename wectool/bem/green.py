@@ -372,14 +372,15 @@ def _image_heights(z, zeta, h, i):
 
 
 @njit(cache=True)
-def finite_pole(R, z, zeta, h, m0, c, T):
-    """Pole part sum_i c [W0(m0 R, m0 v_i) - i pi e^{m0 v_i} J0(m0 R)] and its R- and
-    z-derivatives (frequency dependent)."""
+def finite_pole(R, z, zeta, h, m0, c, T, i0, i1):
+    """Pole part sum_{i0 <= i < i1} c [W0(m0 R, m0 v_i) - i pi e^{m0 v_i} J0(m0 R)] and its
+    R- and z-derivatives (frequency dependent); i = 0 is the near (free-surface) image,
+    1..3 the smooth bottom images."""
     g = 0j
     gr = 0j
     gz = 0j
     fac = c / (2.0 * m0)
-    for i in range(4):
+    for i in range(i0, i1):
         v, sg = _image_heights(z, zeta, h, i)
         w, wr = deep_wave(R, v, m0, T)  # = 2 m0 [...]
         g += fac * w
@@ -418,7 +419,7 @@ def finite_wave(R, z, zeta, depth, omega, g=9.81):
     1/r_i), with its R- and z-derivatives: pole part + fitted basis."""
     m0, c, beta, a, b = finite_depth_fit(omega, depth, g)
     nu = omega**2 / g
-    gp, grp, gzp = finite_pole(R, z, zeta, depth, m0, c, deep_table())
+    gp, grp, gzp = finite_pole(R, z, zeta, depth, m0, c, deep_table(), 0, 4)
     out = np.zeros((1 + len(b), 3))
     finite_basis(R, z, zeta, depth, beta, b, out)
     coef = np.concatenate([[2 * nu - c], a])

@@ -104,7 +104,8 @@ def _wave_modes(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0,
     weighted with 2 cos(2 pi m d/N) (1 and (-1)^m for d = 0 and d = N/2).
 
     Quadrature of the wave part: centroid rule far, 2x2 Gauss within NEAR panel sizes or
-    where K*size > 0.25 near the surface, 4x4 Gauss where K*size > 1. Finite depth adds
+    where K*size > 0.25 near the surface, 4x4 Gauss where K*size > 1 (the smooth finite-depth
+    bottom images always by the centroid rule). Finite depth adds
     sum_k coef[k] (ES, ED)[k] (the fitted basis terms); the deep-water 2K/r1 term of the
     z-derivative is added by the caller (exact image integral)."""
     M = fc.shape[0]
@@ -150,10 +151,16 @@ def _wave_modes(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0,
                 if deep:
                     g, gr = green.deep_wave(R, z + qz, K, T)
                     gz = K * g
-                else:
-                    g, gr, gz = green.finite_pole(R, z, qz, depth, m0, c, T)
+                else:  # the free-surface image here, the smooth bottom images below
+                    g, gr, gz = green.finite_pole(R, z, qz, depth, m0, c, T, 0, 1)
                 s += w * g
                 d += w * (gr * drdn + gz * fn[i, 2])
+            if not deep:
+                R = math.sqrt(dx * dx + dy * dy)
+                drdn = (fn[i, 0] * dx + fn[i, 1] * dy) / R if R > 1e-12 else 0.0
+                g, gr, gz = green.finite_pole(R, z, cents[p, 2], depth, m0, c, T, 1, 4)
+                s += areas[p] * g
+                d += areas[p] * (gr * drdn + gz * fn[i, 2])
             for k in range(coef.shape[0]):
                 s += coef[k] * ES[k, i, p]
                 d += coef[k] * ED[k, i, p]
