@@ -29,7 +29,7 @@ from numba import njit, prange
 
 from ..device import DOF_NAMES
 from ..errors import SceneError
-from ..waves import GRAVITY, wavenumber
+from ..waves import wavenumber
 from . import green
 from .mesh import PanelMesh
 
@@ -212,8 +212,9 @@ def _basis_block(fc, fn, cents, areas, sizes, gpts, gw, depth, beta, b, N):
 # --------------------------------------------------------------------------------------
 @dataclass
 class Problem:
-    """Geometry shared by all frequencies: the mesh, the field points of one strip, the
-    generalised normals and the azimuthal modes to solve."""
+    """Everything shared by all frequencies: the mesh, the field points of one strip, the
+    generalised normals, the azimuthal modes to solve, the mode-reduced Rankine matrices
+    and (finite depth) the basis integrals of the fitted wave part."""
 
     mesh: PanelMesh
     dofs: tuple
@@ -325,7 +326,7 @@ class Problem:
 
     # --- incident wave -------------------------------------------------------------------
     def incident(self, omega, heading):
-        """phi_0 and d phi_0/dn at the centroids, and int phi_0 n_j dS (Gauss points)."""
+        """Panel means of d phi_0/dn (zero on the lid) and int phi_0 n_j dS (Gauss points)."""
         m = self.mesh
         k = float(wavenumber(omega, self.depth, self.g))
         cb, sb = math.cos(heading), math.sin(heading)
@@ -367,10 +368,9 @@ class Problem:
         return out
 
     def infinite_frequency(self):
+        """Infinite-frequency added mass A_inf[j, k]."""
         I = self.pair(self.matrices_inf(), self.nvec, self.weights)
         return -self.rho * I.real.T
-
-
 
 
 _NO_BASIS = (np.zeros(0), np.zeros((0, 1, 1)), np.zeros((0, 1, 1)))
