@@ -1,6 +1,5 @@
 """Panel meshes of wectool.bem.mesh: geometry against the hull's exact hydrostatics."""
 
-
 import numpy as np
 import pytest
 
