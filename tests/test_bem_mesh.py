@@ -55,7 +55,7 @@ def test_imported_triangle_mesh_agrees_with_axisymmetric_solution():
     tri = dev.hull.to_triangles(n_theta=24, max_edge=0.12)
     mdev = wectool.Device(tri, mass=858.0)
     om = [2 * np.pi * 0.6]
-    a = solve(mdev, om, infinite_frequency=False)
+    a = solve(mdev, om, infinite_frequency=False, lid_panel_size=0.3)
     b = solve(dev, om, panel_size=0.1, infinite_frequency=False)
     assert a.mesh["sectors"] == 1 and a.mesh["lid_panels"] > 0
     assert np.all(a.mesh["panels"] > 0)

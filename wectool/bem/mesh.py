@@ -241,60 +241,94 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
 
 
 def triangle_mesh(hull: MeshHull, lid: bool = True, lid_depth: float | None = None,
-                  name: str | None = None) -> PanelMesh:
+                  lid_panel_size: float | None = None, name: str | None = None) -> PanelMesh:
     """Panels of an imported mesh hull, clipped at z = 0 and checked (no symmetry).
 
-    The lid is a fan of triangles from the waterplane centroid to the waterline loop,
-    so it needs a single, star-shaped waterline."""
+    With the lid, the wetted triangles are also cut at z = -lid_depth (default 1 % of the
+    draft) so that the lid meets the hull along panel edges; the lid is a fan from the
+    centroid of that cut loop, each fan triangle split into rings of width
+    ``lid_panel_size`` (default: the median hull panel). It needs a single,
+    star-shaped waterline."""
     tri = hull._clipped(0.0)
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    tri = tri[area > 1e-12 * max(hull.draft, hull.max_radius) ** 2]
+    scale = max(hull.draft, hull.max_radius)
+    tri = tri[_tri_area(tri) > 1e-12 * scale**2]
     if len(tri) == 0:
         raise MeshError(hull.name, "has no wetted panels below z = 0")
-    verts = np.concatenate([tri, tri[:, 2:3]], axis=1)
-    is_lid = np.zeros(len(verts), bool)
+    lid_quads = np.zeros((0, 4, 3))
     if lid:
-        lid_tri = _fan_lid(tri, -(0.01 * hull.draft if lid_depth is None else lid_depth), hull.name)
-        if len(lid_tri):
-            verts = np.concatenate([verts, np.concatenate([lid_tri, lid_tri[:, 2:3]], axis=1)])
-            is_lid = np.concatenate([is_lid, np.ones(len(lid_tri), bool)])
+        zl = -(0.01 * hull.draft if lid_depth is None else lid_depth)
+        if not 0 < -zl < hull.draft:
+            raise SceneError("bem.lid_depth", f"{-zl:g} m; must be in (0, {hull.draft:g}) m")
+        below, above = [], []
+        for t in tri:
+            for part, keep in ((below, True), (above, False)):
+                poly = _split_polygon(t, zl, keep)
+                part.extend([poly[0], poly[j], poly[j + 1]] for j in range(1, len(poly) - 1))
+        below, above = np.array(below), np.array(above).reshape(-1, 3, 3)
+        lid_quads = _fan_lid(below, zl, lid_panel_size, hull.name)
+        tri = np.concatenate([below, above])
+        tri = tri[_tri_area(tri) > 1e-12 * scale**2]
+    verts = np.concatenate([np.concatenate([tri, tri[:, 2:3]], axis=1), lid_quads])
+    is_lid = np.arange(len(verts)) >= len(tri)
     return PanelMesh(verts, is_lid, 1, name or hull.name)
 
 
-def _fan_lid(tri: np.ndarray, zl: float, name: str) -> np.ndarray:
+def _tri_area(tri):
+    return 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+
+
+def _split_polygon(poly, z_cut, below):
+    """Sutherland-Hodgman clip of a polygon to z <= z_cut (below) or z >= z_cut."""
+    out = []
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i], poly[(i + 1) % n]
+        ina = a[2] <= z_cut if below else a[2] >= z_cut
+        inb = b[2] <= z_cut if below else b[2] >= z_cut
+        if ina:
+            out.append(a)
+        if ina != inb:
+            t = (z_cut - a[2]) / (b[2] - a[2])
+            q = a + t * (b - a)
+            q[2] = z_cut
+            out.append(q)
+    return out if len(out) >= 3 else [poly[0]] * 3
+
+
+def _fan_lid(tri: np.ndarray, zl: float, size, name: str) -> np.ndarray:
+    """Lid quads (normal down) on the loop of the triangles' open edges at z = zl."""
     scale = np.ptp(tri.reshape(-1, 3), axis=0).max()
     tol = 1e-7 * scale
     edges = {}
     for t in tri:
         for i in range(3):
             a, b = t[i], t[(i + 1) % 3]
-            if abs(a[2]) < tol and abs(b[2]) < tol:
-                ka, kb = tuple(np.round(a[:2] / tol)), tuple(np.round(b[:2] / tol))
-                edges[(ka, kb)] = (a, b)
-    # waterline edges of the body, traversed so that the body lies to their left
+            if abs(a[2] - zl) < tol and abs(b[2] - zl) < tol and np.hypot(*(b - a)[:2]) > tol:
+                edges[(tuple(np.round(a[:2] / tol)), tuple(np.round(b[:2] / tol)))] = (a, b)
     bnd = [v for k, v in edges.items() if (k[1], k[0]) not in edges]
     if not bnd:
-        return np.zeros((0, 3, 3))
-    pts = np.array([e[0][:2] for e in bnd])
-    c = pts.mean(axis=0)
-    out = []
-    for a, b in bnd:
-        # body normal out of the fluid side: the lid normal must point down (-z)
-        p0 = np.array([c[0], c[1], zl])
-        pa = np.array([a[0], a[1], zl])
-        pb = np.array([b[0], b[1], zl])
-        n = np.cross(pa - p0, pb - p0)
-        if abs(n[2]) < 1e-14 * scale**2:
-            continue
-        out.append([p0, pa, pb] if n[2] < 0 else [p0, pb, pa])
-    out = np.array(out)
-    # a star-shaped waterplane: every fan triangle has the same sense around the centroid
-    u = np.array([e[0][:2] for e in bnd]) - c
-    w = np.array([e[1][:2] for e in bnd]) - c
+        return np.zeros((0, 4, 3))
+    ua = np.array([e[0][:2] for e in bnd])
+    ub = np.array([e[1][:2] for e in bnd])
+    c = 0.5 * (ua + ub).mean(axis=0)
+    u, w = ua - c, ub - c
     sense = np.sign(u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0])
     if np.any(sense != sense[0]):
         raise MeshError(name, "waterline is not a single star-shaped loop: the lid cannot be built; pass lid=False")
-    return out
+    if size is None:  # the typical hull panel
+        size = float(np.median(np.sqrt(2 * _tri_area(tri))))
+    out = []
+    for a, b in zip(ua, ub):
+        if sense[0] > 0:  # counter-clockwise loop seen from above: reverse for a downward normal
+            a, b = b, a
+        n = max(1, math.ceil(max(np.hypot(*(a - c)), np.hypot(*(b - c))) / size))
+        for k in range(n):
+            t0, t1 = k / n, (k + 1) / n
+            p = [c + t1 * (a - c), c + t1 * (b - c), c + t0 * (b - c), c + t0 * (a - c)]
+            if k == 0:
+                p[3] = p[2]  # the innermost piece is a triangle
+            out.append([(q[0], q[1], zl) for q in p])
+    return np.array(out)
 
 
 def panel_mesh(hull, symmetry: bool = True, **options) -> PanelMesh:
@@ -304,8 +338,7 @@ def panel_mesh(hull, symmetry: bool = True, **options) -> PanelMesh:
         m = axisymmetric_mesh(hull, **options)
     elif isinstance(hull, MeshHull):
         options.pop("lid_max_depth", None)
-        options.pop("lid_panel_size", None)
-        bad = set(options) - {"lid", "lid_depth", "name"}
+        bad = set(options) - {"lid", "lid_depth", "lid_panel_size", "name"}
         if bad:
             raise SceneError("bem", f"options {sorted(bad)} apply to axisymmetric hulls only")
         m = triangle_mesh(hull, **options)
