@@ -17,9 +17,10 @@ import numpy as np
 import pytest
 
 from wectool.sph.flume import flume
+from wectool.sph.output import Probe
 from wectool.sph.settings import Settings
 from wectool.sph.wavemaker import Components
-from wectool.waves import RegularWave, group_velocity
+from wectool.waves import RegularWave, group_velocity, wavenumber
 
 pytestmark = pytest.mark.slow
 
@@ -61,7 +62,8 @@ def test_study_waves_in_flume(threads, height, period):
 
 
 def _pulse_run(absorb: bool):
-    """N-wave pulse in a 4 m flume (h = 0.4 m) closed by a wall; probe at mid-flume."""
+    """N-wave pulse in a 4 m flume (h = 0.4 m) closed by a wall; elevation and horizontal
+    velocity (at mid-depth) probes at mid-flume."""
     depth, tau, t0, eta_max = 0.4, 0.4, 1.2, 0.03
     t = np.arange(0.0, 40.0, 0.01)
     x = (t - t0) / tau
@@ -69,27 +71,39 @@ def _pulse_run(absorb: bool):
     comp = Components.from_signal(t, eta, depth, omega_max=15.0)
     fl = flume(comp, 0.025, end="wall", toe=4.0, probe_x=[2.0], ramp=0.0, absorb=absorb,
                settings=Settings(dim=2, integrator="verlet"))
-    rec = fl.run(8.6, every=0.02)
-    return rec, float(group_velocity(math.sqrt(2) / tau, depth))
+    fl.probes.append(Probe("u", "velocity", (2.0, 0.0, -0.5 * depth)))
+    return fl.run(8.6, every=0.02), math.sqrt(2) / tau, depth
+
+
+def directional(eta, u, omega: float, depth: float, z: float):
+    """Split an elevation record into waves travelling in +x and -x with the horizontal
+    velocity u at height z below it: u = +-F*eta, F = g*k/omega*cosh(k(z+h))/cosh(kh)
+    (linear theory at the pulse's peak frequency omega)."""
+    k = float(wavenumber(omega, depth))
+    f = 9.81 * k / omega * math.cosh(k * (z + depth)) / math.cosh(k * depth)
+    return 0.5 * (eta + u / f), 0.5 * (eta - u / f)
 
 
 def test_awas_absorbs_wave_reflected_to_paddle(threads):
     """A pulse goes to the wall and back: without absorption the paddle reflects it
-    again, with AWAS it is absorbed. The paddle's reflection coefficient is the rms
-    elevation of the third passage at the probe over that of the second."""
+    again, with AWAS it is absorbed. Paddle reflection coefficient: rms of the +x wave
+    in the third passage at the probe over the rms of the -x wave in the second (the
+    directions separated with the velocity probe, so dispersive tails do not count)."""
     kr = {}
     for absorb in (False, True):
-        rec, cg = _pulse_run(absorb)
-        t, e = rec["t"], rec["wg1"] - rec["wg1"][0]
+        rec, wp, depth = _pulse_run(absorb)
+        t = rec["t"]
+        up, down = directional(rec["wg1"] - rec["wg1"][0], rec["u"], wp, depth, -0.5 * depth)
+        cg = float(group_velocity(wp, depth))
         c1, c2, c3 = 1.2 + 2.0 / cg, 1.2 + 6.0 / cg, 1.2 + 10.0 / cg
         half = 0.5 * (c2 - c1)
 
-        def rms(c):
+        def rms(e, c):
             s = (t > c - half) & (t < c + half)
             return math.sqrt(np.mean(e[s] ** 2))
 
-        kr[absorb] = rms(c3) / rms(c2)
-        print(f"\nAWAS={absorb}: rms passes {rms(c1):.4f} {rms(c2):.4f} {rms(c3):.4f} m, "
-              f"paddle Kr = {kr[absorb]:.3f}")
+        kr[absorb] = rms(up, c3) / rms(down, c2)
+        print(f"\nAWAS={absorb}: rms +x pass 1 {rms(up, c1):.4f}, -x pass 2 {rms(down, c2):.4f}, "
+              f"+x pass 3 {rms(up, c3):.4f} m; paddle Kr = {kr[absorb]:.3f}")
     assert kr[True] < 0.5 * kr[False]
     assert kr[True] < 0.35

@@ -48,8 +48,9 @@ class Flume:
                           probes=self.probes, **kwargs)
 
     def run(self, t_end: float, every: float = 0.02, progress: bool = False, sim=None) -> dict:
-        """Run to ``t_end`` [s]; returns {"t": (m,), probe name: (m,) elevations [m],
-        "sim": the Simulation} sampled every ``every`` seconds."""
+        """Run to ``t_end`` [s]; returns {"t": (m,), probe name: (m,) values, "sim": the
+        Simulation} sampled every ``every`` seconds (elevation [m], pressure [Pa], or the
+        x component [m/s] of a velocity probe added to ``probes``)."""
         sim = self.simulation() if sim is None else sim
         rows, nxt = [], [sim.t]
 
