@@ -89,7 +89,7 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
             "green_function": "infinite depth: tabulated PV integral + asymptotics" if math.isinf(depth)
             else "finite depth: pole at m0 via deep table + log term + exponential fit of the rest",
             "irregular_frequency_lid": bool(np.any(mesh.is_lid)),
-            "modes_solved": list(map(int, prob.modes)), "settings": {k: v for k, v in mesh_options.items()},
+            "modes_solved": list(map(int, prob.modes)), "settings": opts,
             "wall_time_s": wall, "setup_time_s": t_setup, "n_frequencies": nw}
     return HydroData(omega=omega, dofs=dofs, headings=headings, added_mass=A, radiation_damping=B,
                      excitation_force=FK + DIF, hydrostatic_stiffness=khs, froude_krylov_force=FK,
