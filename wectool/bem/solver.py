@@ -104,7 +104,7 @@ def _wave_modes(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0,
     weighted with 2 cos(2 pi m d/N) (1 and (-1)^m for d = 0 and d = N/2).
 
     Quadrature of the wave part: centroid rule far, 2x2 Gauss within NEAR panel sizes or
-    where K*size > 0.25 near the surface, 4x4 Gauss where K*size > 1 (the smooth finite-depth
+    where K*size > 0.5 near the surface, 4x4 Gauss where K*size > 1 (the smooth finite-depth
     bottom images always by the centroid rule). Finite depth adds
     sum_k coef[k] (ES, ED)[k] (the fitted basis terms); the deep-water 2K/r1 term of the
     z-derivative is added by the caller (exact image integral)."""
@@ -133,7 +133,7 @@ def _wave_modes(fc, fn, cents, areas, sizes, gpts, gw, g4pts, g4w, K, depth, m0,
             # the wave part oscillates on the scale 1/K near the surface: Gauss points there too
             surf = kq * (z + cents[p, 2]) > -4.0
             fine = surf and kq * sizes[p] > 1.0
-            near = near or (surf and kq * sizes[p] > 0.25)
+            near = near or (surf and kq * sizes[p] > 0.5)
             nq = 16 if fine else (4 if near else 1)
             s = 0j
             d = 0j
