@@ -88,7 +88,8 @@ def test_awas_absorbs_wave_reflected_to_paddle(threads):
     """A pulse goes to the wall and back: without absorption the paddle reflects it
     again, with AWAS it is absorbed. Paddle reflection coefficient: rms of the +x wave
     in the third passage at the probe over the rms of the -x wave in the second (the
-    directions separated with the velocity probe, so dispersive tails do not count)."""
+    directions separated with the velocity probe, so dispersive tails do not count).
+    Measured at dp = 0.025 m: 0.85 without AWAS, 0.14 with (about 200 s CPU per run)."""
     kr = {}
     for absorb in (False, True):
         rec, wp, depth = _pulse_run(absorb)
