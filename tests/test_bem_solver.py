@@ -268,3 +268,21 @@ def test_cli_bem_writes_hydro_file(tmp_path, capsys):
     hd = wectool.HydroData.load(out)
     assert hd.depth == 2.0 and len(hd.omega) == 11 and (tmp_path / "b.h5").is_file()
     assert main(["bem", str(tmp_path / "missing.toml")]) == 2
+
+
+def test_all_six_dofs_of_a_body_of_revolution():
+    """Sway/roll mirror surge/pitch (A22 = A11, B44 = B55, X2(90 deg) = X1(0 deg)); yaw has
+    no hydrodynamic load on a body of revolution."""
+    prof = np.array([(0, 0.2), (1.0, 0.2), (1.0, -1.0), (0.0, -1.0)])
+    dofs = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+    dev = wectool.Device(wectool.AxisymmetricHull(prof, name="cylinder"), mass=RHO * np.pi, dofs=dofs,
+                         center_of_gravity=(0, 0, -0.2))
+    prob = Problem(panel_mesh(dev.hull, panel_size=0.15, n_theta=32), dofs, dev.center_of_gravity, math.inf, RHO, G)
+    w = 2.5
+    r0, r90 = prob.frequency(w, [0.0]), prob.frequency(w, [np.pi / 2])
+    A, B = r0["A"], r0["B"]
+    assert A[1, 1] == pytest.approx(A[0, 0], rel=1e-9) and B[3, 3] == pytest.approx(B[4, 4], rel=1e-9)
+    assert A[1, 3] == pytest.approx(-A[0, 4], rel=1e-9)  # sway-roll = -(surge-pitch)
+    X0, X90 = (r0["FK"] + r0["DIF"])[0], (r90["FK"] + r90["DIF"])[0]
+    assert X90[1] == pytest.approx(X0[0], rel=1e-6) and X90[3] == pytest.approx(-X0[4], rel=1e-6)
+    assert abs(A[5, 5]) < 1e-9 * A[0, 0] and abs(X0[5]) < 1e-9 * abs(X0[0])
