@@ -20,7 +20,9 @@ import numpy as np
 from ..device import DOF_NAMES
 from ..errors import SceneError
 
-__all__ = ["solve", "panel_mesh"]
+__all__ = ["solve", "panel_mesh", "summary", "heave_resonance", "hydrostatic_stiffness", "SOLVER_VERSION"]
+
+SOLVER_VERSION = 1  # bump when results change, so that caches keyed on it are invalidated
 
 
 def panel_mesh(hull, **options):
@@ -85,7 +87,7 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
     khs = hydrostatic_stiffness(device, dofs, mesh)
     summary = mesh.summary()
     summary["volume"] = float(device.hydrostatics().volume)
-    prov = {"code": "wectool.bem", "method": "constant-strength source panels, exact Rankine integrals",
+    prov = {"code": "wectool.bem", "solver_version": SOLVER_VERSION, "method": "constant-strength source panels, exact Rankine integrals",
             "green_function": "infinite depth: tabulated PV integral + asymptotics" if math.isinf(depth)
             else "finite depth: pole at m0 via deep table + log term + exponential fit of the rest",
             "irregular_frequency_lid": bool(np.any(mesh.is_lid)),
