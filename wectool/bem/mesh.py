@@ -199,6 +199,7 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
         raise SceneError("bem.n_theta", f"{n_theta!r}; must be an integer >= 3")
     n_theta = int(n_theta)
     nodes = _meridian_nodes(mer, panel_size, refine * panel_size)
+    lid = lid and abs(nodes[0, 1]) < 1e-12 and nodes[0, 0] > 0  # only a surface-piercing hull has one
     if lid and lid_depth is None and lid_max_depth is not None and lid_max_depth < -nodes[1, 1]:
         lid_depth = lid_max_depth
     if lid and lid_depth is not None:
@@ -216,7 +217,7 @@ def axisymmetric_mesh(hull: AxisymmetricHull, panel_size: float | None = None, n
     for (r1, z1), (r2, z2) in zip(nodes[:-1], nodes[1:]):
         strip.append([(r1, 0.0, z1), (r2, 0.0, z2), (r2, dth, z2), (r1, dth, z1)])
     n_body = len(strip)
-    if lid and abs(nodes[0, 1]) < 1e-12 and nodes[0, 0] > 0:
+    if lid:
         # the lid meets the hull at a meridian node (a clean edge junction: no collocation
         # point lies on the lid's edge); the thin layer above it has its first sloshing
         # resonance near K = 1/lid_depth, far above the frequencies of interest
