@@ -38,8 +38,11 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
     ``dofs``: any of surge, sway, heave, roll, pitch, yaw (moments about the device's centre
     of gravity); ``headings`` [rad], waves from -x toward +x at 0; ``depth`` [m] or inf;
     ``progress``: a callable(n) advanced once per frequency (e.g. tqdm.update).
-    Mesh options: ``panel_size`` [m], ``n_theta``, ``refine``, ``lid`` (True), ``lid_depth``,
-    ``symmetry`` (True: use the hull's rotational symmetry).
+    Mesh options (see :func:`wectool.bem.mesh.axisymmetric_mesh`): ``panel_size`` [m],
+    ``n_theta``, ``refine``, ``lid`` (True), ``lid_depth``, ``lid_panel_size``,
+    ``equal_area``, ``symmetry`` (True: use the hull's rotational symmetry). Unless given,
+    the lid is placed no deeper than 0.3/K_max and its rings are no wider than 0.7/K_max.
+    Constant panels need K*panel_size below about 0.5 near the surface for accuracy.
     """
     from ..hydro import HydroData
     from .mesh import panel_mesh as _pm

@@ -22,8 +22,11 @@ The source potential is G(x, xi) = 1/r + (images) + wave part; the solver uses -
       T(k) = (k + nu)/((k - nu) - (k + nu) exp(-2kh)),
   and P(k) = c/(k - m0) + (2nu - c)(1 - exp(-beta k))/k + sum_j a_j exp(-b_j k): the pole
   term is the deep function at wavenumber m0, the second has a closed form (logarithm),
-  the smooth rest is a least-squares exponential fit (each term a Rankine image).
-  John's (1950) eigenfunction series (``john_series``) is the independent check.
+  the smooth rest is a least-squares exponential fit (each term a Rankine image). The
+  basis terms depend on the depth only (integrated over the panels once); per frequency
+  only the pole terms (``finite_pole``, deep table at m0) and the coefficients change.
+  John's (1950) eigenfunction series (``john_series``) is the independent check (it loses
+  accuracy for k h > ~10 through the cancellation in m0^2 - nu^2).
 """
 
 from __future__ import annotations
