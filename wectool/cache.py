@@ -1,7 +1,8 @@
 """A content-addressed disk cache for BEM results.
 
 The key is a SHA-256 of everything the coefficients depend on: the hull geometry arrays,
-the frequencies, depth, DOFs, headings, mesh options and the wectool version. The cache
+the frequencies, depth, DOFs, headings, mesh options, the wectool version and the BEM
+solver version. The cache
 lives in ``$WECTOOL_CACHE`` (default ``~/.cache/wectool``); entries are HydroData files
 written atomically, so parallel workers can share one cache.
 """
@@ -23,6 +24,7 @@ def cache_dir() -> Path:
 
 def bem_key(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), **mesh_options) -> str:
     from . import __version__
+    from .bem import SOLVER_VERSION
 
     h = hashlib.sha256()
     hull = device.hull
@@ -34,7 +36,8 @@ def bem_key(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), **m
     h.update(np.ascontiguousarray(np.asarray(omega, dtype=float)).tobytes())
     h.update(np.ascontiguousarray(np.asarray(headings, dtype=float)).tobytes())
     h.update(json.dumps({"depth": str(depth), "dofs": list(dofs), "rho": device.rho, "g": device.g,
-                         "mesh": mesh_options, "version": __version__}, sort_keys=True, default=str).encode())
+                         "mesh": mesh_options, "version": __version__,
+                         "solver": SOLVER_VERSION}, sort_keys=True, default=str).encode())
     return h.hexdigest()[:32]
 
 

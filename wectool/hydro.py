@@ -80,10 +80,10 @@ class HydroData:
         return self.dofs.index(dof)
 
     def heave(self):
-        """(A33, B33, X3 at heading 0, K33) as arrays over omega, for the heave-only models."""
+        """(A33, B33, X3 at the first heading (None without headings), K33) over omega."""
         i = self.dof_index("heave")
-        return (self.added_mass[:, i, i], self.radiation_damping[:, i, i],
-                self.excitation_force[:, 0, i], self.hydrostatic_stiffness[i, i])
+        x3 = self.excitation_force[:, 0, i] if len(self.headings) else None
+        return self.added_mass[:, i, i], self.radiation_damping[:, i, i], x3, self.hydrostatic_stiffness[i, i]
 
     # --- native HDF5 ---------------------------------------------------------------------
     _ARRAYS = ("omega", "headings", "added_mass", "radiation_damping", "excitation_force",
