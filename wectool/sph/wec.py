@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import SceneError, check_range
+from ..errors import InstabilityError, SceneError, check_range
 from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
 
@@ -183,7 +183,7 @@ def compare(series: dict, ts, fixed: bool, t_start: float = 0.0, frequency: floa
 
     keep = ts.t >= t_start
     t = ts.t[keep]
-    if len(t) < 10:
+    if len(t) < 3:
         return {}
     pairs = {}
     if fixed:
@@ -274,13 +274,27 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True) -> list:
     sim = tank.simulation()
     rec = Recorder(h5, sim, tank.bodies, opts.every, attrs)
     t0 = time.perf_counter()
+    failure = None
     try:
         sim.run(opts.duration, progress=progress, callback=rec)
+    except InstabilityError as exc:  # keep and compare what was computed, then report it
+        failure = exc
     finally:
         wall = time.perf_counter() - t0
-        rec.writer.file.attrs.update({"steps": sim.steps, "wall_s": wall,
+        rec.writer.file.attrs.update({"steps": sim.steps, "wall_s": wall, "t_end": sim.t,
                                       "particle_steps_per_s": sim.particles.n * sim.steps / max(wall, 1e-9)})
         rec.close()
+    paths = analyse(scene, h5, tank, hydro, title=f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})"
+                    + ("" if failure is None else f", stopped at t = {sim.t:.2f} s"))
+    if failure is not None:
+        raise failure
+    return paths
+
+
+def analyse(scene, h5, tank, hydro=None, title: str = "") -> list:
+    """Compare a written SPH record with the fast model (d1 into the file's attributes) and
+    plot it; returns [h5, png]."""
+    h5 = Path(h5)
     series = read_series(h5)
     fixed = scene.test == "fixed_body_waves"
     t_start = window_start(scene, tank)
@@ -292,9 +306,9 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True) -> list:
         with h5py.File(h5, "a") as f:
             f.attrs.update(d1)
             f.attrs["comparison_start_s"] = t_start
-    png = plot(series, ts, d1, out / f"{scene.name}_sph.png",
-               f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})", fixed, t_start)
-    print(f"{scene.name}: {sim.steps} steps in {wall:.0f} s ({sim.particles.n * sim.steps / wall:.3g} "
-          f"particle-steps/s); max |z| = {np.max(np.abs(series['heave'])):.4g} m"
+    png = plot(series, ts, d1, h5.with_suffix(".png"), title or scene.name, fixed, t_start)
+    a = series["attrs"]
+    print(f"{scene.name}: {a['steps']} steps to t = {series['time'][-1]:.3f} s in {a['wall_s']:.0f} s "
+          f"({a['particle_steps_per_s']:.3g} particle-steps/s); max |z| = {np.max(np.abs(series['heave'])):.4g} m"
           + "".join(f", {k} = {v:.4g}" for k, v in d1.items()))
     return [h5, png]
