@@ -13,6 +13,7 @@ Entry point for the tank builder::
 """
 
 from .boundaries import PrescribedMotion
+from . import tank as tanks  # the tank builders, imported before `tank` (the generator's walls)
 from .generator import Box, Case, Cylinder, Mesh, fluid_fill, layers_for, lattice, solid_layers, tank
 from .neighbours import Periodic, Symmetry
 from .output import Probe
