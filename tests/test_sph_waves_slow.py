@@ -2,8 +2,17 @@
 active absorption of a wave reflected back to the paddle.
 
 The flume resolution comes from WECTOOL_FLUME_DP [m] (default 0.04; the study used 0.01 in
-2D and 0.02 in 3D): on the shared 2-core machine a 16 s flume run costs about
-(fluid area / dp^2) * (16 s / dt) particle-steps at ~0.5-1 million per second.
+2D and 0.02 in 3D): on the shared 2-core machine a flume run costs about
+(fluid area / dp^2) * (t_end / dt) particle-steps at 0.2-0.5 million per second (one
+thread, Verlet, load 6-13).
+
+Measured (two-probe incident height one wavelength from the paddle, dp in m):
+  H = 0.09, T = 1.54: dp 0.067 -> 0.0849 (-5.7 %), 0.050 -> 0.0856 (-4.8 %),
+                      0.045 -> 0.0854 (-5.1 %) over t = 6.1-10.7 s; Kr 0.6-1.6 %
+  H = 0.11, T = 1.58: dp 0.050 -> 0.1041 (-5.4 %), Kr 1.1 % (this test, 2005 s wall,
+                      fails the 5 % height check); dp 0.045 -> 0.1046 (-4.9 %) at 6.2-10.9 s
+The height deficit barely changes with dp at these resolutions (H/dp = 1.4-2.4); the run
+at the default dp = 0.04 did not fit in the session.
 """
 
 from __future__ import annotations
