@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .atomicio import atomic_h5
 from .errors import SceneError
 
 FORMAT = "wectool-correction"
@@ -74,18 +74,14 @@ class ViscousCorrection:
         return -b * v - 0.5 * self.rho * self.cd * self.area * np.abs(v) * v
 
     def save(self, path: str | Path) -> Path:
-        import h5py
-
         path = Path(path)
-        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
-        with h5py.File(tmp, "w") as f:
+        with atomic_h5(path) as f:
             f.attrs["format"] = FORMAT
             f["b_f_coeffs"] = self.b_f_coeffs
             for key in ("cd", "area", "rho", "residual_rms"):
                 f.attrs[key] = getattr(self, key)
             f.attrs["notes"] = self.notes
             f.attrs["provenance"] = json.dumps(self.provenance, default=str)
-        os.replace(tmp, path)
         return path
 
     @classmethod

@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .atomicio import atomic_h5
 from .device import DOF_NAMES
 from .errors import SceneError
 
@@ -91,11 +91,8 @@ class HydroData:
 
     def save(self, path: str | Path) -> Path:
         """Write the native HDF5 file atomically (temporary name, then rename)."""
-        import h5py
-
         path = Path(path)
-        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
-        with h5py.File(tmp, "w") as f:
+        with atomic_h5(path) as f:
             f.attrs["format"] = FORMAT
             f.attrs["version"] = VERSION
             f.attrs["dofs"] = json.dumps(list(self.dofs))
@@ -110,7 +107,6 @@ class HydroData:
                 grp = f.create_group(group)
                 for key, value in getattr(self, group).items():
                     grp.attrs[key] = json.dumps(value, default=_json_default)
-        os.replace(tmp, path)
         return path
 
     @classmethod
@@ -151,8 +147,6 @@ class HydroData:
 
         Excitation phases follow WEC-Sim's exp(+i*omega*t) convention, as here.
         """
-        import h5py
-
         nw, nh = len(self.omega), len(self.headings)
         idx = [DOF_NAMES.index(d) for d in self.dofs]
 
@@ -174,8 +168,7 @@ class HydroData:
             return out / (self.rho * self.g)
 
         path = Path(path)
-        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
-        with h5py.File(tmp, "w") as f:
+        with atomic_h5(path) as f:
             b = f"{body_name}"
             f[f"{b}/hydro_coeffs/added_mass/all"] = am
             ainf = np.nan_to_num(self.added_mass_inf, nan=0.0)
@@ -205,7 +198,6 @@ class HydroData:
             f[f"{sp}/g"] = self.g
             f[f"{sp}/scaled"] = 0
             f["bem_data/code"] = "wectool"
-        os.replace(tmp, path)
         return path
 
 

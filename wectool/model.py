@@ -376,9 +376,9 @@ class PowerMatrix:
     gamma: float
 
     def save(self, path):
-        import h5py
+        from .atomicio import atomic_h5
 
-        with h5py.File(path, "w") as f:
+        with atomic_h5(path) as f:
             for name in ("hs", "tp", "power", "k_pto", "b_pto"):
                 f[name] = getattr(self, name)
             f.attrs["gamma"] = self.gamma

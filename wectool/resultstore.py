@@ -11,12 +11,12 @@ resumed sweep writes the same file as an uninterrupted one.
 from __future__ import annotations
 
 import json
-import os
 import time
 from pathlib import Path
 
 import numpy as np
 
+from .atomicio import atomic_h5
 from .errors import SceneError
 
 FORMAT = "wectool-sweep"
@@ -76,11 +76,7 @@ class ResultStore:
             self.flush()
 
     def flush(self) -> None:
-        import h5py
-
-        tmp = self.path.with_name(self.path.name + ".tmp")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with h5py.File(tmp, "w") as f:
+        with atomic_h5(self.path) as f:
             f.attrs["format"] = FORMAT
             f.attrs["meta"] = json.dumps(self.meta, sort_keys=True)
             f["done"] = self.done
@@ -89,9 +85,6 @@ class ResultStore:
             f.create_group("results")
             for k, v in sorted(self.results.items()):
                 f[f"results/{k}"] = v
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, self.path)
         self._last_flush = time.monotonic()
 
     def arrays(self) -> dict:

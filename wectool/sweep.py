@@ -99,9 +99,9 @@ class GainStudy:
     def save(self, path):
         import json
 
-        import h5py
+        from .atomicio import atomic_h5
 
-        with h5py.File(path, "w") as f:
+        with atomic_h5(path) as f:
             f["k_pto"], f["b_pto"], f["power"], f["stable"] = self.k, self.b, self.power, self.stable
             f.attrs["format"] = "wectool-gain-study"
             f.attrs["units"] = "k_pto [N/m], b_pto [N s/m], power [W] (NaN: unstable)"
