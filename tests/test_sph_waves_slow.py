@@ -8,7 +8,8 @@ thread, Verlet, load 6-13).
 
 Measured (two-probe incident height one wavelength from the paddle, dp in m):
   H = 0.09, T = 1.54: dp 0.067 -> 0.0849 (-5.7 %), 0.050 -> 0.0856 (-4.8 %),
-                      0.045 -> 0.0854 (-5.1 %) over t = 6.1-10.7 s; Kr 0.6-1.6 %
+                      0.045 -> 0.0854 (-5.1 %) over t = 6.1-10.7 s; Kr 0.6-1.6 %;
+                      without AWAS at dp 0.050: 0.0834 (-7.3 %; AWAS corrects generation too)
   H = 0.11, T = 1.58: dp 0.050 -> 0.1041 (-5.4 %), Kr 1.1 % (this test, 2005 s wall,
                       fails the 5 % height check); dp 0.045 -> 0.1046 (-4.9 %) at 6.2-10.9 s
 The height deficit barely changes with dp at these resolutions (H/dp = 1.4-2.4); the run
