@@ -2,6 +2,7 @@
 relations of linear wave theory (never against itself only)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from wectool.bem.solver import Problem
 from wectool.errors import SceneError
 from wectool.waves import group_velocity, wavenumber
 
-REF = "/work/shared/reference/hulme1982_hemisphere_heave.csv"
+REF = Path(__file__).resolve().parents[2] / "shared" / "reference" / "hulme1982_hemisphere_heave.csv"
 RHO, G = 1000.0, 9.81
 
 

@@ -10,7 +10,7 @@ from wectool.metrics import index_of_agreement
 
 from sph_cases import dambreak_case
 
-REF = Path("/work/shared/reference/dambreak_koshizuka_oka_1996.csv")
+REF = Path(__file__).resolve().parents[2] / "shared" / "reference" / "dambreak_koshizuka_oka_1996.csv"
 
 
 def experiment():
