@@ -12,8 +12,9 @@ Measured (two-probe incident height one wavelength from the paddle, dp in m):
                       without AWAS at dp 0.050: 0.0834 (-7.3 %; AWAS corrects generation too)
   H = 0.11, T = 1.58: dp 0.050 -> 0.1041 (-5.4 %), Kr 1.1 % (this test, 2005 s wall,
                       fails the 5 % height check); dp 0.045 -> 0.1046 (-4.9 %) at 6.2-10.9 s
-The height deficit barely changes with dp at these resolutions (H/dp = 1.4-2.4); the run
-at the default dp = 0.04 did not fit in the session.
+  H = 0.09, T = 1.54 at the default dp 0.040 (this test, t_end 18.3 s, 12976 particles,
+                      60055 steps, 879 s wall at load 1-5): 0.0867 (-3.7 %), Kr 1.5 %: passes.
+The deficit shrinks slowly with dp (H/dp = 1.4-2.25).
 """
 
 from __future__ import annotations
