@@ -36,7 +36,7 @@ import numpy as np
 from ..device import DOF_NAMES, Device
 from ..errors import SceneError
 from ..hull import AxisymmetricHull, MeshHull
-from .generator import lattice
+from .generator import solid_layers
 
 MOTIONS = ("free", "fixed", "prescribed")
 
@@ -119,9 +119,7 @@ def hull_shape(hull, offset=(0.0, 0.0, 0.0)):
 
 def shape_bounds(shape):
     """(lo, hi) corners [m] of a generator shape's bounding box."""
-    if hasattr(shape, "bounds"):
-        return shape.bounds()
-    from .generator import _bbox  # Box, Cylinder, Mesh
+    from .generator import _bbox  # Box, Cylinder, Mesh, or a shape with bounds()
 
     return _bbox(shape)
 
@@ -131,15 +129,8 @@ def hull_layers(shape, dp: float, dim: int, thickness: float, lo=None, hi=None):
     [m] of its surface (clipped to the box [lo, hi] when given: symmetry planes) and their
     mDBC ghost vectors 2*(closest surface point - x). Returns (points, ghosts) (m, 3)."""
     blo, bhi = shape_bounds(shape)
-    blo = np.maximum(blo, lo) if lo is not None else blo
-    bhi = np.minimum(bhi, hi) if hi is not None else bhi
-    x = lattice(blo, bhi, dp, dim)
-    d = shape.sdf(x)
-    x = x[(d < 0) & (d > -thickness)]
-    ghost = 2.0 * (shape.closest_surface(x) - x)
-    if dim == 2:
-        ghost[:, 1] = 0.0
-    return x, ghost
+    clip = (blo if lo is None else np.maximum(blo, lo), bhi if hi is None else np.minimum(bhi, hi))
+    return solid_layers(shape, dp, dim, thickness, clip=clip)
 
 
 # --- rigid-body kinematics --------------------------------------------------------------

@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..errors import SceneError, check_range
-from .generator import lattice
+from .generator import solid_layers
 
 
 def full_step(sim, t: float) -> bool:
@@ -118,12 +118,5 @@ def beach(slope: Slope, x_end: float, z_top: float, dp: float, dim: int, thickne
     """Boundary layers (points, ghost vectors) of a beach between its toe and ``x_end``,
     from the toe height up to ``z_top`` [m]; in 3D it spans ``y_range``. The floor under
     the toe (z < toe_z) and the end wall (x > x_end) belong to the tank."""
-    lo = (slope.toe_x, y_range[0], slope.toe_z)
-    hi = (x_end, y_range[1], z_top)
-    x = lattice(lo, hi, dp, dim)
-    d = slope.sdf(x)
-    x = x[(d < 0) & (d > -thickness)]
-    ghost = 2.0 * (slope.closest_surface(x) - x)
-    if dim == 2:
-        ghost[:, 1] = 0.0
-    return x, ghost
+    clip = ((slope.toe_x, y_range[0], slope.toe_z), (x_end, y_range[1], z_top))
+    return solid_layers(slope, dp, dim, thickness, clip=clip)

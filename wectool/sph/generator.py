@@ -176,6 +176,8 @@ def lattice(lo, hi, dp: float, dim: int, origin=(0.0, 0.0, 0.0)) -> np.ndarray:
 
 
 def _bbox(shape):
+    if hasattr(shape, "bounds"):  # shapes that know their own box (e.g. bodies.hull_shape)
+        return tuple(np.asarray(c, float) for c in shape.bounds())
     if isinstance(shape, Box):
         return np.asarray(shape.lo, float), np.asarray(shape.hi, float)
     if isinstance(shape, Cylinder):
@@ -197,12 +199,19 @@ def fluid_fill(shape, dp: float, dim: int, exclude=(), clearance=None) -> np.nda
     return x
 
 
-def solid_layers(shape, dp: float, dim: int, thickness: float, inside=True):
+def solid_layers(shape, dp: float, dim: int, thickness: float, inside=True, clip=None):
     """Boundary particles within ``thickness`` of the surface, on the solid side
-    (inside the shape, or outside it for a tank). Returns (points, ghost vectors)."""
-    lo, hi = _bbox(shape)
-    if not inside:
-        lo, hi = lo - thickness, hi + thickness
+    (inside the shape, or outside it for a tank), optionally only inside the box
+    ``clip = (lo, hi)`` (symmetry planes; required for an unbounded shape such as a
+    beach slope). Returns (points, ghost vectors)."""
+    if clip is not None and not isinstance(shape, (Box, Cylinder, Mesh)) and not hasattr(shape, "bounds"):
+        lo, hi = (np.asarray(c, float) for c in clip)
+    else:
+        lo, hi = _bbox(shape)
+        if not inside:
+            lo, hi = lo - thickness, hi + thickness
+        if clip is not None:
+            lo, hi = np.maximum(lo, clip[0]), np.minimum(hi, clip[1])
     x = lattice(lo, hi, dp, dim)
     d = shape.sdf(x)
     keep = (d < 0) & (d > -thickness) if inside else (d > 0) & (d < thickness)
