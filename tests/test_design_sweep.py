@@ -103,3 +103,18 @@ def test_best_regular_wave_power_reaches_the_heave_absorption_limit(tmp_path):
         best = evaluate_design(point, settings)["best_power"]
         assert best <= limit * 1.005
         assert best == pytest.approx(limit, rel=0.02), point
+
+
+def test_changed_correction_is_a_different_sweep(tmp_path):
+    """Resuming must not mix points computed with an older correction of the same file."""
+    from wectool.correction import ViscousCorrection
+    from wectool.errors import SceneError
+
+    path = tmp_path / "corr.h5"
+    ViscousCorrection([100.0], 0.0, 2.4).save(path)
+    pts = grid_points(radius=[0.88])
+    s = SweepSettings(cache=str(tmp_path / "cache"), correction=str(path), **SETTINGS)
+    design_sweep(pts, s, tmp_path / "sweep.h5", executor="serial", progress=False)
+    ViscousCorrection([250.0], 0.0, 2.4).save(path)
+    with pytest.raises(SceneError, match="holds a different sweep"):
+        design_sweep(pts, s, tmp_path / "sweep.h5", executor="serial", progress=False)

@@ -130,7 +130,7 @@ def _cmd_bem(args) -> int:
 def _cmd_study(args) -> int:
     from .study import run_study
 
-    run_study(args.scene, out=args.out, sph=not args.no_sph)
+    run_study(args.scene, out=args.out, sph=not args.no_sph, overwrite=args.overwrite)
     return 0
 
 
@@ -148,6 +148,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="study scene file (TOML), e.g. examples/wavebot.toml")
     p.add_argument("--out", help="output folder (default: the scene's run.output)")
     p.add_argument("--no-sph", action="store_true", help="skip the SPH run (and so the correction)")
+    p.add_argument("--overwrite", action="store_true", help="replace a sweep file of other settings in the output folder")
     p.set_defaults(func=_cmd_study)
 
     p = sub.add_parser("info", help="print a scene's device, hydrostatics, PTO and waves")

@@ -60,6 +60,11 @@ class SweepSettings:
         d = asdict(self)
         d["depth"] = str(self.depth)
         del d["cache"]  # where BEM results are cached does not change the sweep
+        if self.correction:  # the correction's values, not just its file name, define the sweep
+            from .correction import ViscousCorrection
+
+            c = ViscousCorrection.load(self.correction)
+            d["correction"] = {"file": self.correction, "b_f_coeffs": c.b_f_coeffs.tolist(), "cd": c.cd, "area": c.area}
         return d
 
 

@@ -107,8 +107,9 @@ def _sph_radiation_scene(opts: StudyOptions):
     return scene_from_dict(raw, base=opts.radiation.parent, path=opts.radiation)
 
 
-def run_study(path, out=None, sph: bool = True) -> Path:
-    """Run the design study of the scene file ``path``; returns the report path."""
+def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path:
+    """Run the design study of the scene file ``path``; returns the report path. An existing
+    sweep file of other settings in ``out`` is replaced only with ``overwrite``."""
     from . import plots
     from .cache import cached_bem
     from .control.sysid import impedance_lsq
@@ -208,7 +209,8 @@ def run_study(path, out=None, sph: bool = True) -> Path:
                              nk=opts.gains[0], nb=opts.gains[1], k_range=(k[0], k[-1]), b_range=(b[0], b[-1]),
                              correction=str(corr_path) if corr_path else None)
     t0 = time.perf_counter()
-    res = design_sweep(pts, settings, out / "sweep.h5", executor=opts.executor, workers=opts.workers, progress=False)
+    res = design_sweep(pts, settings, out / "sweep.h5", executor=opts.executor, workers=opts.workers, progress=False,
+                       overwrite=overwrite)
     n = len(pts["radius"])
     log.say(f"{n} designs in {time.perf_counter() - t0:.1f} s; best: "
             + ", ".join(f"{p} = {pts[p][int(np.nanargmax(res['best_power']))]:g}" for p in opts.sweep)
