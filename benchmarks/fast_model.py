@@ -29,6 +29,7 @@ from wectool.control import MonochromaticForce, PIController
 from wectool.hydro import HydroData
 from wectool.metrics import harmonic_fit
 from wectool.model import FrequencyModel
+from wectool.speedaccuracy import best_of
 from wectool.sweep import gain_power, stability_grid
 from wectool.timedomain import Cummins
 from wectool.waves import RegularWave
@@ -51,15 +52,6 @@ def _hydro(args, device):
     return analytic_hydro(device), "analytic test model (tests/conftest.py)"
 
 
-def _best_of(fn, repeat):
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats (the same sizes; under a minute)")
@@ -80,7 +72,7 @@ def main(argv=None):
     # 1. Cummins real-time factor
     duration = 1000.0
     solver.run(10.0, args.dt, wave)  # compile
-    t_run, ts = _best_of(lambda: solver.run(duration, args.dt, wave, ramp_time=10.0), repeat)
+    t_run, ts = best_of(lambda: solver.run(duration, args.dt, wave, ramp_time=10.0), repeat)
     rtf = duration / t_run
     fd = model.response_to_wave(0.11, 1.58)
     last = ts.t >= duration - 10 * 1.58
@@ -101,9 +93,9 @@ def main(argv=None):
     b = np.linspace(-4000.0, 3000.0, 1000)
     w, w2f = model.spectral_excitation(0.2, 1.6, n=50)
     gain_power(model, k[:4], b[:4], w, w2f)  # compile
-    t_pow, power = _best_of(lambda: gain_power(model, k, b, w, w2f), repeat)
+    t_pow, power = best_of(lambda: gain_power(model, k, b, w, w2f), repeat)
     stability_grid(model, k[:4], b[:4])
-    t_stab, stable = _best_of(lambda: stability_grid(model, k, b), max(1, repeat // 2))
+    t_stab, stable = best_of(lambda: stability_grid(model, k, b), max(1, repeat // 2))
     power[~stable] = np.nan
     i, j = np.unravel_index(np.nanargmax(power), power.shape)
 

@@ -34,14 +34,17 @@ def _errors(t, z, t_ref, z_ref, frequency):
     return abs(a - a_ref) / a_ref, 1.0 - index_of_agreement(zi, z_ref)
 
 
-def _timed(fn, repeat: int = 3):
-    fn()  # compile / warm caches
+def best_of(fn, repeat: int = 3, warm: bool = False):
+    """(shortest wall time [s] of ``repeat`` calls of ``fn``, its last result); ``warm``
+    makes one untimed call first (numba compile, caches)."""
+    if warm:
+        fn()
     best = math.inf
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         best = min(best, time.perf_counter() - t0)
-    return out, best
+    return best, out
 
 
 def fast_rows(scene, hydro, reference: dict, correction=None, t_start: float = 0.0) -> list[Row]:
@@ -61,12 +64,12 @@ def fast_rows(scene, hydro, reference: dict, correction=None, t_start: float = 0
         if label == "corrected" and corr is None:
             continue
         model = FrequencyModel(scene.device, hydro, correction=corr)
-        res, wall = _timed(lambda: model.response_to_force(scene.force.amplitude, scene.force.omega))
+        wall, res = best_of(lambda: model.response_to_force(scene.force.amplitude, scene.force.omega), warm=True)
         z = np.real(complex(np.ravel(res.z)[0]) * np.exp(1j * 2 * np.pi * f * t_ref))
         rows.append(Row("frequency domain", label, wall, *_errors(t_ref, z, t_ref, z_ref, f)))
         drag = getattr(corr, "cd", 0.0) if corr is not None else 0.0
         solver = Cummins(scene.device, hydro, correction=corr)
-        ts, wall = _timed(lambda: solver.run(float(reference["time"][-1]), 0.01, [scene.force]), repeat=2)
+        wall, ts = best_of(lambda: solver.run(float(reference["time"][-1]), 0.01, [scene.force]), repeat=2, warm=True)
         rows.append(Row("Cummins", label + (f" (Cd = {drag:.2g})" if drag else ""), wall,
                         *_errors(ts.t, ts.z, t_ref, z_ref, f)))
     return rows
@@ -80,7 +83,7 @@ def bem_rows(device, omega, depth, panel_sizes, frequency: float) -> list[Row]:
 
     results = []
     for size in sorted(panel_sizes, reverse=True):
-        hydro, wall = _timed(lambda: solve(device, omega, depth=depth, panel_size=size), repeat=1)
+        wall, hydro = best_of(lambda: solve(device, omega, depth=depth, panel_size=size), repeat=1, warm=True)
         zi = complex(FrequencyModel(device, hydro).impedance(2 * np.pi * frequency))
         results.append((size, wall, zi, hydro.mesh.get("panels", 0)))
     ref = results[-1][2]
