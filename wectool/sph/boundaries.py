@@ -30,7 +30,7 @@ from numba import njit, prange
 
 from .kernels import wendland, wendland_f
 from .neighbours import cell_of, strip
-from .physics import AD, FK, H, MASS, RHO0
+from .physics import AD, AXI, FK, H, MASS, RHO0
 
 DET_MIN = 1e-5
 CHUNK = 256
@@ -68,10 +68,12 @@ def _solve4(a, rhs):
 
 
 @njit(cache=True, parallel=True)
-def mdbc_density(pos, ghost, active, nb, npos, nrho, start, lo, inv, ncx, ncy, ncz, reach,
+def mdbc_density(pos, ghost, active, nb, npos, nrho, nw, start, lo, inv, ncx, ncy, ncz, reach,
                  cst, dim, rho):
-    """mDBC: overwrite rho[b] of the active boundary particles b < nb (see module doc)."""
+    """mDBC: overwrite rho[b] of the active boundary particles b < nb (see module doc);
+    axisymmetric runs weigh neighbour j by nw[j] (:mod:`axisymmetric`)."""
     h, m, fk, ad, rho0 = cst[H], cst[MASS], cst[FK], cst[AD], cst[RHO0]
+    axi = cst[AXI] != 0.0
     h2x4, invh = 4.0 * h * h, 1.0 / h
     nc = ncx * ncy * ncz
     for chunk in prange((nb + CHUNK - 1) // CHUNK):
@@ -93,7 +95,7 @@ def mdbc_density(pos, ghost, active, nb, npos, nrho, start, lo, inv, ncx, ncy, n
                         if r2 >= h2x4:
                             continue
                         q = np.sqrt(r2) * invh
-                        v = m / nrho[j]
+                        v = m * nw[j] / nrho[j] if axi else m / nrho[j]
                         w = wendland(q, ad) * v
                         f = -wendland_f(q, fk) * v  # grad_g W(x_g - x_j) = -f*(x_j - x_g)
                         gx, gy, gz = f * dx, f * dy, f * dz

@@ -19,11 +19,12 @@ zero at 2h makes pairs that cross the searched range meanwhile negligible.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit, prange
 
+from .axisymmetric import meridian_weights
 from .particles import Particles
 
 
@@ -92,6 +93,8 @@ class NeighbourList:
     rho: np.ndarray  # (m,) filled by physics.gather_density
     p: np.ndarray  # (m,)
     aliased: bool = False  # no halos: pos, vel, rho *are* the (sorted) state arrays
+    w: np.ndarray = field(default_factory=lambda: np.ones(1))  # (m,) axisymmetric: r0/r
+    r_min: float = 0.0  # axisymmetric: radius floor of the weights [m]
 
     @property
     def nb(self) -> int:
@@ -103,6 +106,10 @@ class NeighbourList:
         if not self.aliased:
             gather_kinematics(self.src, self.flip, self.shift, particles.pos, particles.vel,
                               self.pos, self.vel)
+        if particles.r0 is not None:
+            if self.w.shape[0] != self.src.shape[0]:
+                self.w = np.empty(self.src.shape[0])
+            meridian_weights(self.src, particles.pos, particles.r0, self.r_min, self.w)
 
 
 @njit(cache=True, parallel=True)
@@ -217,14 +224,17 @@ def _halos(particles: Particles, h: float, periodic, symmetry):
 
 
 def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
-          symmetry=()) -> NeighbourList:
+          symmetry=(), r_min: float = 0.0) -> NeighbourList:
     """Sorted neighbour view (real particles and halos) of a state sorted by
-    sort_particles (``start`` is its cell start array)."""
+    sort_particles (``start`` is its cell start array); ``r_min`` [m]: radius floor of the
+    axisymmetric weights."""
     src, flip, shift = _halos(particles, h, periodic, symmetry)
     m = src.shape[0]
     if m == particles.n:  # no halos: the view is the state itself
-        return NeighbourList(grid, src, flip, shift, start, particles.pos, particles.vel,
-                             particles.rho, np.empty(m), aliased=True)
+        nl = NeighbourList(grid, src, flip, shift, start, particles.pos, particles.vel,
+                           particles.rho, np.empty(m), aliased=True, r_min=r_min)
+        nl.refresh(particles)
+        return nl
     pos, vel = np.empty((3, m)), np.empty((3, m))
     gather_kinematics(src, flip, shift, particles.pos, particles.vel, pos, vel)
     keys = np.empty(m, np.int64)
@@ -233,6 +243,6 @@ def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
     perm, start = counting_sort(keys, 2 * grid.ncells)
     nl = NeighbourList(grid, src[perm], np.ascontiguousarray(flip[:, perm]),
                        np.ascontiguousarray(shift[:, perm]), start, pos, vel,
-                       np.empty(m), np.empty(m))
+                       np.empty(m), np.empty(m), r_min=r_min)
     nl.refresh(particles)
     return nl

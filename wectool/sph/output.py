@@ -18,7 +18,7 @@ from numba import njit, prange
 from ..errors import SceneError
 from .kernels import wendland
 from .neighbours import cell_of, strip
-from .physics import AD, H, MASS
+from .physics import AD, AXI, H, MASS
 
 KINDS = {"pressure": 1, "velocity": 3, "elevation": 1}
 
@@ -37,9 +37,11 @@ class Probe:
 
 
 @njit(cache=True, parallel=True)
-def interpolate(points, npos, nvel, nrho, npres, start, lo, inv, ncx, ncy, ncz, reach, cst, out):
-    """out[k] = (kernel sum, p, u, v, w) at points[k] (Shepard averages of the fluid)."""
+def interpolate(points, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, ncz, reach, cst, out):
+    """out[k] = (kernel sum, p, u, v, w) at points[k] (Shepard averages of the fluid;
+    axisymmetric runs weigh neighbour j by nw[j])."""
     h, m, ad = cst[H], cst[MASS], cst[AD]
+    axi = cst[AXI] != 0.0
     nc = ncx * ncy * ncz
     for k in prange(points.shape[0]):
         x, y, z = points[k, 0], points[k, 1], points[k, 2]
@@ -53,6 +55,8 @@ def interpolate(points, npos, nvel, nrho, npres, start, lo, inv, ncx, ncy, ncz, 
                     if r2 >= 4.0 * h * h:
                         continue
                     w = wendland(np.sqrt(r2) / h, ad) * m / nrho[j]
+                    if axi:
+                        w *= nw[j]
                     acc[0] += w
                     acc[1] += w * npres[j]
                     acc[2] += w * nvel[0, j]
@@ -66,7 +70,7 @@ def interpolate(points, npos, nvel, nrho, npres, start, lo, inv, ncx, ncy, ncz, 
 def _kernel_sums(sim, points):
     nl = sim.neighbours
     out = np.empty((len(points), 5))
-    interpolate(np.ascontiguousarray(points, dtype=float), nl.pos, nl.vel, nl.rho, nl.p,
+    interpolate(np.ascontiguousarray(points, dtype=float), nl.pos, nl.vel, nl.rho, nl.p, nl.w,
                 nl.start, *nl.grid.args(), sim.cst, out)
     return out
 

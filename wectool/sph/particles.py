@@ -27,7 +27,12 @@ FLUID = 0
 
 @dataclass
 class Particles:
-    """Per-particle state. ``mass`` is common to all particles: rho0*dp^dim [kg]."""
+    """Per-particle state. ``mass`` is common to all particles: rho0*dp^dim [kg].
+
+    In an axisymmetric (r-z) run each particle is a ring: x is the radius r, ``r0`` the
+    radius it was created at, its (constant) ring mass 2*pi*r0*mass, and its mass per unit
+    meridian area (what the planar kernel sums weigh) mass*r0/r (see :mod:`axisymmetric`).
+    """
 
     pos: np.ndarray  # (3, n) position [m]
     vel: np.ndarray  # (3, n) velocity [m/s]
@@ -38,6 +43,7 @@ class Particles:
     ids: np.ndarray  # (n,) int64 original index
     nb: int  # number of boundary particles (stored first)
     mass: float
+    r0: np.ndarray | None = None  # (n,) axisymmetric runs: ring radius at creation [m]
 
     @property
     def n(self) -> int:
@@ -59,8 +65,9 @@ class Particles:
         """Reorder all particles by ``perm`` (which must keep boundary first)."""
         for name in ("pos", "vel", "ghost", "ref"):
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[:, perm]))
-        for name in ("rho", "group", "ids"):
-            setattr(self, name, getattr(self, name)[perm])
+        for name in ("rho", "group", "ids", "r0"):
+            if getattr(self, name) is not None:
+                setattr(self, name, getattr(self, name)[perm])
 
     def in_group(self, group: int) -> np.ndarray:
         """Indices of the particles of one group (current order)."""

@@ -32,17 +32,18 @@ from .neighbours import NeighbourList, cell_of, strip
 from .settings import Settings
 
 # indices into the constants vector handed to the kernels
-H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD = range(12)
+H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI = range(13)
 
 
 def constants(s: Settings, c0: float) -> np.ndarray:
     """Flat float64 vector of the constants the kernels need (one compiled signature)."""
     h = s.h
     ad = alpha_d(h, s.dim)
-    c = np.zeros(12)
-    c[[H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD]] = (
+    c = np.zeros(13)
+    c[[H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI]] = (
         h, s.mass, -5.0 * ad / h**2, s.rho0, c0 * c0 * s.rho0 / 7.0, c0, s.alpha,
-        2.0 * s.delta * h * c0, 0.01 * h * h, -s.gravity, float(s.diffusion == "fourtakas"), ad)
+        2.0 * s.delta * h * c0, 0.01 * h * h, -s.gravity, float(s.diffusion == "fourtakas"), ad,
+        float(s.axisymmetric))
     return c
 
 
@@ -76,9 +77,12 @@ def refresh_density(nl: NeighbourList, rho, cst, boundary_only=False) -> None:
 
 
 @njit(cache=True, parallel=True)
-def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, ncy, ncz, reach,
+def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, ncz, reach,
              cst, ace, drho, viscmax, nfluid):
     """One fused pass over all targets: continuity + delta-SPH + momentum + viscosity.
+
+    Axisymmetric runs (cst[AXI] = 1): neighbour j weighs m*nw[j], its mass per unit
+    meridian area (:mod:`axisymmetric`); the hoop term of continuity is added by the runner.
 
     Writes ace (3, n) [m/s^2, no gravity], drho (n,) [kg/m^3/s], viscmax (n,) = max |mu_ab|
     [m/s] for the viscous time-step limit and nfluid (n,) = fluid neighbours within 2h.
@@ -89,6 +93,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, nc
     h2x4, invh = 4.0 * h * h, 1.0 / h
     nc = ncx * ncy * ncz
     hydro = fourtakas * rho0 * gz / (c0 * c0)  # rho^H_b - rho^H_a = hydro*(z_b - z_a)
+    axi = cst[AXI] != 0.0
     for i in prange(pos.shape[1]):
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
         ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
@@ -109,6 +114,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, start, lo, inv, ncx, nc
                         if r2 >= h2x4 or r2 < 1e-18:
                             continue
                         f = m * wendland_f(math.sqrt(r2) * invh, fk)  # m*F(r)
+                        if axi:
+                            f *= nw[j]
                         du, dv, dw = ui - nvel[0, j], vi - nvel[1, j], wi - nvel[2, j]
                         vr = du * dx + dv * dy + dw * dz
                         rhoj = nrho[j]

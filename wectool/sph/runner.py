@@ -20,10 +20,11 @@ import numba
 import numpy as np
 
 from ..errors import SceneError
+from .axisymmetric import hoop_continuity, ring_masses
 from .boundaries import mdbc_density
 from .generator import Case
 from .integrators import Symplectic, Verlet, cfl_dt
-from .neighbours import CellGrid, build, sort_particles
+from .neighbours import CellGrid, Symmetry, build, sort_particles
 from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
 from .physics import constants, interact, pressure, refresh_density
 from .settings import SERIAL_BELOW, Settings
@@ -35,7 +36,10 @@ class Simulation:
 
     ``domain``: (lo, hi) box [m] the particles must stay in (default: the particles'
     bounding box, widened by 4h and, upwards, by the fluid height). ``periodic`` and
-    ``symmetry`` take :class:`neighbours.Periodic` / :class:`neighbours.Symmetry` planes.
+    ``symmetry`` take :class:`neighbours.Periodic` / :class:`neighbours.Symmetry` planes
+    (fluid particles that cross a symmetry plane are reflected back). An axisymmetric run
+    (``settings.axisymmetric``, see :mod:`axisymmetric`) has x = r > 0 and its axis x = 0
+    as a mirror plane (added if not given).
     """
 
     def __init__(self, case: Case, settings: Settings, *, domain=None, periodic=(), symmetry=(),
@@ -50,6 +54,11 @@ class Simulation:
         self.particles = case.particles(s.rho0, self.c0, s.gravity)
         self.group_ids = case.group_ids
         self.periodic, self.symmetry = list(periodic), list(symmetry)
+        self.r_min = 0.25 * s.dp if s.axisymmetric else 0.0
+        if s.axisymmetric:
+            self.particles.r0 = self.particles.pos[0].copy()
+            if not any(sp.axis == 0 and sp.position == 0.0 for sp in self.symmetry):
+                self.symmetry.append(Symmetry(0, 0.0, 1))
         self._check_planes()
         self.hooks, self.probes = list(hooks), list(probes)
         self.grid = CellGrid.around(*self._domain(domain), s.h, s.cell_reach, s.dim)
@@ -89,6 +98,7 @@ class Simulation:
         self.steps += 1
         self._run_hooks(self.t, dt)
         self._wrap_periodic()
+        self._reflect_symmetry()
         self._neighbour_cells()
         check_step(self)
         self._evaluate()
@@ -114,7 +124,7 @@ class Simulation:
         self.integrator.permute(perm)
         self._group_index = {}
         self.neighbours = build(p, self.grid, self.settings.h, start, self.periodic,
-                                self.symmetry)
+                                self.symmetry, self.r_min)
 
     def _evaluate(self) -> None:
         """Forces at the current state: view refresh, boundary update, interactions."""
@@ -122,11 +132,13 @@ class Simulation:
         nl.refresh(p)
         refresh_density(nl, p.rho, cst)
         if self.settings.boundary == "mdbc":
-            mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.start,
+            mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.w, nl.start,
                          *self.grid.args(), cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
-        interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.start,
+        interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start,
                  *self.grid.args(), cst, self.ace, self.drho, self.viscmax, self.nfluid)
+        if self.settings.axisymmetric:
+            hoop_continuity(p.pos, p.vel, p.rho, p.nb, self.r_min, self.drho)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
         self.evaluations += 1
@@ -143,9 +155,16 @@ class Simulation:
         return dt_cfl
 
     def _group_forces(self) -> dict:
+        """Fluid force [N] on each boundary group: sum of mass*dv/dt over its particles (ring
+        masses in an axisymmetric run, whose radial components cancel: x is set to 0)."""
         p = self.particles
         g = p.group[: p.nb]
         ng = len(self.group_ids) + 1
+        if self.settings.axisymmetric:
+            m = ring_masses(p)[: p.nb]
+            f = np.stack([np.zeros(ng)] + [np.bincount(g, weights=m * self.ace[d, : p.nb], minlength=ng)
+                                           for d in (1, 2)])
+            return {name: f[:, k] for name, k in self.group_ids.items()}
         f = np.stack([np.bincount(g, weights=self.ace[d, : p.nb], minlength=ng) for d in range(3)])
         return {name: p.mass * f[:, k] for name, k in self.group_ids.items()}
 
@@ -158,6 +177,17 @@ class Simulation:
         for pl in self.periodic:
             x = p.pos[pl.axis, p.nb:]
             x[:] = pl.lo + np.mod(x - pl.lo, pl.hi - pl.lo)
+
+    def _reflect_symmetry(self) -> None:
+        """A fluid particle that crossed a symmetry plane comes back as its mirror image."""
+        p = self.particles
+        for sp in self.symmetry:
+            x = p.pos[sp.axis, p.nb:]
+            crossed = np.flatnonzero(sp.side * (x - sp.position) < 0.0)
+            if crossed.size:
+                idx = crossed + p.nb
+                p.pos[sp.axis, idx] = 2.0 * sp.position - p.pos[sp.axis, idx]
+                p.vel[sp.axis, idx] = -p.vel[sp.axis, idx]
 
     def _check_planes(self) -> None:
         pos = self.particles.pos

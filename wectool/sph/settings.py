@@ -44,6 +44,7 @@ class Settings:
     dt_collapse: float = 1e-3  # stop when dt falls below this fraction of the first dt
     cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
     threads: int | None = None  # numba threads; None: 1 below SERIAL_BELOW particles, else all
+    axisymmetric: bool = False  # dim 2 only: x is the radius of rings about the z axis
 
     def __post_init__(self):
         if self.dim not in (2, 3):
@@ -61,6 +62,8 @@ class Settings:
                 raise SceneError(field, f"{value!r}; allowed {' or '.join(allowed)}")
         if self.dt is not None:
             check_range("sph.dt", self.dt, 0, None, low_open=True)
+        if self.axisymmetric and self.dim != 2:
+            raise SceneError("sph.axisymmetric", f"an axisymmetric run is 2D (r-z), not dim={self.dim}")
         if self.cell_reach not in (1, 2, 3):
             raise SceneError("sph.cell_reach", f"{self.cell_reach!r}; allowed 1, 2 or 3")
 
