@@ -46,3 +46,45 @@ def test_single_amplitude_gives_linear_friction_only():
     assert corr.b_f(2.0) == pytest.approx(210.0, rel=1e-9)
     # time-domain force is a damping: opposes velocity
     assert corr.force(0.5, omega_ref=3.0) < 0 and corr.force(-0.5, omega_ref=3.0) > 0
+
+
+def test_runs_at_several_amplitudes_recover_the_cummins_drag(tmp_path, wavebot_device, analytic_wavebot_hydro):
+    """Independent reference: Cummins runs with a known true quadratic force -0.5 rho Cd A |v| v
+    and friction b_f (time domain, no describing function inside) at 3 amplitudes x 3
+    frequencies; the describing-function fit over amplitudes returns the Cd and b_f put in."""
+    from wectool.control import MonochromaticForce
+    from wectool.correction import correction_from_runs
+    from wectool.model import Correction, FrequencyModel
+    from wectool.timedomain import Cummins
+
+    cd, bf = 1.2, 80.0
+    area = wavebot_device.hydrostatics().waterplane_area
+    solver = Cummins(wavebot_device, analytic_wavebot_hydro, correction=Correction(bf, cd, area))
+    runs = []
+    for f in (0.5, 0.6, 0.75):
+        for amp in (150.0, 500.0, 1500.0):
+            sig = MonochromaticForce(amp, f, ramp_time=4.0)
+            ts = solver.run(40.0, 0.01, [sig])
+            runs.append({"time": ts.t, "force": ts.f_ext, "velocity": ts.v, "signal": sig,
+                         "label": f"cummins {amp:g} N {f:g} Hz", "dp": None})
+    bem = FrequencyModel(wavebot_device, analytic_wavebot_hydro)
+    corr = correction_from_runs(runs, bem.impedance, area, rho=wavebot_device.rho, provenance={"source": "test"})
+    assert corr.cd == pytest.approx(cd, rel=0.03)
+    assert corr.b_f(3.0) == pytest.approx(bf, rel=0.05)
+    assert corr.notes == "" and len(corr.provenance["runs"]) == 9
+    # the residuals are small against the drag part of the damping
+    drag_part = corr.observations["v_factor"] * 0.5 * wavebot_device.rho * cd * area
+    assert np.max(np.abs(corr.observations["residual"])) < 0.05 * np.max(drag_part)
+    again = ViscousCorrection.load(corr.save(tmp_path / "c.h5"))
+    np.testing.assert_array_equal(again.observations["residual"], corr.observations["residual"])
+    assert again.provenance["runs"][0]["label"] == "cummins 150 N 0.5 Hz"
+
+
+def test_a_record_shorter_than_one_period_is_refused():
+    from wectool.control import MonochromaticForce
+    from wectool.correction import run_observations
+    from wectool.errors import SceneError
+
+    t = np.linspace(0, 1.0, 101)
+    with pytest.raises(SceneError, match="shorter than one period"):
+        run_observations(t, np.cos(t), np.sin(t), MonochromaticForce(100.0, 0.5))

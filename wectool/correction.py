@@ -13,6 +13,12 @@ standard deviation). ``b_f`` is a constant or a low-degree polynomial in omega [
 separate the two parts (they are then collinear): the fit keeps b_f and sets Cd = 0, and
 says so in ``notes``.
 
+:func:`correction_from_runs` takes a set of forced-radiation records (monochromatic runs at
+several amplitudes/frequencies, or multisines), estimates Zi of each by harmonic least
+squares over whole periods of the record's second half, subtracts the BEM impedance and
+fits the two parts over all amplitudes at once; the observations and their residuals are
+stored with the correction.
+
 The fast model uses the correction as an equivalent damping in the frequency domain and as
 a true quadratic force ``-0.5*rho*Cd*A_p*|v|*v`` (plus ``-b_f*v``) in the Cummins model.
 """
@@ -49,6 +55,7 @@ class ViscousCorrection:
     residual_rms: float = 0.0
     notes: str = ""
     provenance: dict = field(default_factory=dict)
+    observations: dict = field(default_factory=dict)  # omega, delta_re, v_factor, residual arrays
 
     def __post_init__(self):
         self.b_f_coeffs = np.atleast_1d(np.asarray(self.b_f_coeffs, dtype=float))
@@ -82,6 +89,11 @@ class ViscousCorrection:
                 f.attrs[key] = getattr(self, key)
             f.attrs["notes"] = self.notes
             f.attrs["provenance"] = json.dumps(self.provenance, default=str)
+            for key, values in self.observations.items():
+                f[f"observations/{key}"] = np.asarray(values)
+            f.attrs["units"] = ("b_f_coeffs: polynomial in omega [rad/s] -> [N s/m]; area [m^2]; rho [kg/m^3]; "
+                                "observations: omega [rad/s], delta_re = Re(Zi_sph - Zi_bem) [N s/m], "
+                                "v_factor [m/s], residual [N s/m]")
         return path
 
     @classmethod
@@ -94,9 +106,11 @@ class ViscousCorrection:
         with h5py.File(path, "r") as f:
             if f.attrs.get("format") != FORMAT:
                 raise SceneError(str(path), f"is not a {FORMAT} file")
+            obs = {k: v[()] for k, v in f["observations"].items()} if "observations" in f else {}
             return cls(b_f_coeffs=f["b_f_coeffs"][()], cd=float(f.attrs["cd"]), area=float(f.attrs["area"]),
                        rho=float(f.attrs["rho"]), residual_rms=float(f.attrs["residual_rms"]),
-                       notes=str(f.attrs["notes"]), provenance=json.loads(f.attrs["provenance"]))
+                       notes=str(f.attrs["notes"]), provenance=json.loads(f.attrs["provenance"]),
+                       observations=obs)
 
 
 def fit_correction(omega, delta_re, v_factor, area: float, rho: float = 1000.0, degree: int = 0,
@@ -131,6 +145,73 @@ def fit_correction(omega, delta_re, v_factor, area: float, rho: float = 1000.0, 
     coeffs = sol.x[: degree + 1] / scale ** np.arange(degree, -1, -1)
     cd = float(sol.x[-1]) if fit_cd else 0.0
     resid = a @ sol.x - delta_re * w
+    fitted = np.polyval(coeffs, omega) + v_factor * 0.5 * rho * area * cd
     return ViscousCorrection(b_f_coeffs=coeffs, cd=cd, area=area, rho=rho,
                              residual_rms=float(np.sqrt(np.mean(resid**2))), notes=notes,
-                             provenance=provenance or {})
+                             provenance=provenance or {},
+                             observations={"omega": omega, "delta_re": delta_re, "v_factor": v_factor,
+                                           "residual": delta_re - fitted})
+
+
+def _window(t, period: float):
+    """Mask of the last n whole periods of record t, n = max(1, floor of half the record
+    length in periods): the first half is left to the start transient."""
+    n = max(1, math.floor(0.5 * (t[-1] - t[0]) / period + 1e-9))
+    if t[-1] - t[0] < n * period - 1e-9:
+        raise SceneError("correction", f"the record ({t[-1] - t[0]:.3g} s) is shorter than one period "
+                         f"({period:.3g} s) of its forcing")
+    return t >= t[-1] - n * period - 1e-9
+
+
+def run_observations(t, force, velocity, signal):
+    """Impedance observations of one forced-radiation record.
+
+    ``t`` [s], the applied ``force`` [N] and heave ``velocity`` [m/s] on one grid; ``signal``
+    is the MonochromaticForce or MultisineForce that drove it. Returns (omega [rad/s], Zi
+    [N s/m], v_factor [m/s]) arrays: one entry for a monochromatic run (describing factor of
+    its velocity amplitude), one per component for a multisine (sqrt(8/pi) sigma_v).
+    """
+    from .metrics import harmonic_fit
+
+    t, force, velocity = (np.asarray(a, dtype=float) for a in (t, force, velocity))
+    omega = np.atleast_1d(signal.spectrum()[0])
+    multisine = len(omega) > 1
+    keep = _window(t, getattr(signal, "period", None) or 2 * math.pi / omega[0])
+    tk, fk, vk = t[keep], force[keep], velocity[keep]
+    f_hz = omega / (2 * math.pi)
+    v_hat = np.array([harmonic_fit(tk, vk, f) for f in f_hz])
+    zi = np.array([harmonic_fit(tk, fk, f) for f in f_hz]) / v_hat
+    v_factor = np.full(len(omega), float(describing_factor(np.std(vk), multisine=True)) if multisine
+                       else float(describing_factor(abs(v_hat[0]))))
+    return omega, zi, v_factor
+
+
+def correction_from_runs(runs, bem_impedance, area: float, rho: float = 1000.0, degree: int = 0,
+                         provenance: dict | None = None) -> ViscousCorrection:
+    """Fit friction + drag to a set of forced-radiation runs (several amplitudes/frequencies).
+
+    ``runs``: dicts with "time", "force", "velocity" arrays and "signal" (see
+    :func:`run_observations`), optionally "label" and "dp" [m]; ``bem_impedance``:
+    omega [rad/s] -> Zi_BEM [N s/m] (e.g. ``FrequencyModel(...).impedance``). The
+    provenance lists every run with its Zi, velocity factor and fit residual.
+    """
+    if not runs:
+        raise SceneError("correction", "needs at least one run")
+    omegas, deltas, factors, rows = [], [], [], []
+    for run in runs:
+        w, zi, cv = run_observations(run["time"], run["force"], run["velocity"], run["signal"])
+        zb = np.asarray(bem_impedance(w), complex)
+        omegas.append(w)
+        deltas.append(zi.real - zb.real)
+        factors.append(cv)
+        rows.append({"label": str(run.get("label", "")), "dp": run.get("dp"), "omega": w.tolist(),
+                     "zi_re": zi.real.tolist(), "zi_im": zi.imag.tolist(), "zi_bem_re": zb.real.tolist(),
+                     "v_factor": float(cv[0])})
+    corr = fit_correction(np.concatenate(omegas), np.concatenate(deltas), np.concatenate(factors), area, rho,
+                          degree=degree, provenance=dict(provenance or {}))
+    start = 0
+    for row, w in zip(rows, omegas):
+        row["residual"] = corr.observations["residual"][start:start + len(w)].tolist()
+        start += len(w)
+    corr.provenance["runs"] = rows
+    return corr
