@@ -1,10 +1,17 @@
-"""A content-addressed disk cache for BEM results.
+"""Content-addressed disk caches for BEM results and SPH runs.
 
-The key is a SHA-256 of everything the coefficients depend on: the hull geometry arrays,
-the frequencies, depth, DOFs, headings, mesh options, the wectool version and the BEM
-solver version. The cache
-lives in ``$WECTOOL_CACHE`` (default ``~/.cache/wectool``); entries are HydroData files
-written atomically, so parallel workers can share one cache.
+BEM: the key is a SHA-256 of everything the coefficients depend on: the hull geometry
+arrays, the frequencies, depth, DOFs, headings, mesh options, the wectool version and the
+BEM solver version; entries are HydroData files written atomically, so parallel workers
+can share one cache.
+
+SPH: the key hashes the resolved scene dict (less where its output goes and the tables
+that do not change the run), the hull geometry and the force's spectrum, the resolved
+[sph] settings, the wectool version and the source of wectool.sph (so an edited solver
+never reuses an old run). A run is written into a temporary folder that is renamed into
+place only when it finished, so a crashed run is never reused.
+
+The caches live in ``$WECTOOL_CACHE`` (default ``~/.cache/wectool``), in bem/ and sph/.
 """
 
 from __future__ import annotations
@@ -60,3 +67,66 @@ def cached_bem(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), 
     folder.mkdir(parents=True, exist_ok=True)
     hydro.save(path)
     return hydro
+
+
+# scene tables and keys that do not change an SPH run
+_NOT_IN_SPH_KEY = {"study": None, "correction": None, "run": ("output",), "scene": ("description",)}
+
+
+def _sph_code_hash() -> str:
+    h = hashlib.sha256()
+    for f in sorted((Path(__file__).parent / "sph").glob("*.py")):
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def sph_key(scene) -> str:
+    """Cache key of an SPH run of ``scene`` (see the module doc)."""
+    from dataclasses import asdict
+
+    from . import __version__
+    from .sph.wec import options
+
+    raw = {}
+    for table, value in scene.raw.items():
+        drop = _NOT_IN_SPH_KEY.get(table, ())
+        if drop is None:
+            continue
+        raw[table] = {k: v for k, v in value.items() if k not in drop} if isinstance(value, dict) else value
+    h = hashlib.sha256()
+    h.update(json.dumps({"scene": raw, "sph": asdict(options(scene)), "version": __version__,
+                         "code": _sph_code_hash()}, sort_keys=True, default=str).encode())
+    for name in ("profile", "vertices", "faces"):
+        arr = getattr(scene.device.hull, name, None)
+        if arr is not None:
+            h.update(np.ascontiguousarray(arr).tobytes())
+    if scene.force is not None and hasattr(scene.force, "spectrum"):
+        for arr in scene.force.spectrum():
+            h.update(np.ascontiguousarray(arr).tobytes())
+    return h.hexdigest()[:32]
+
+
+def cached_sph(scene, hydro=None, cache: Path | None = None, progress: bool = True) -> tuple[Path, bool]:
+    """``wectool.sph.wec.run_scene`` through the disk cache: (the run's HDF5, reused?)."""
+    import shutil
+
+    from .sph import wec
+
+    folder = (Path(cache) if cache is not None else cache_dir() / "sph") / sph_key(scene)
+    h5 = folder / f"{scene.name}_sph.h5"
+    if h5.is_file():
+        return h5, True
+    tmp = folder.with_name(f"{folder.name}.tmp{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    try:
+        wec.run_scene(scene, tmp, hydro, progress=progress)
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            os.replace(tmp, folder)
+        except OSError:  # another process finished the same run first: keep its copy
+            if not h5.is_file():
+                raise
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return h5, False

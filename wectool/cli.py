@@ -134,6 +134,14 @@ def _cmd_study(args) -> int:
     return 0
 
 
+def _cmd_correct(args) -> int:
+    from .correct import run_correction
+    from .scene import load_scene
+
+    run_correction(load_scene(args.scene), out=args.out, progress=not args.quiet)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wectool",
@@ -150,6 +158,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-sph", action="store_true", help="skip the SPH run (and so the correction)")
     p.add_argument("--overwrite", action="store_true", help="replace a sweep file of other settings in the output folder")
     p.set_defaults(func=_cmd_study)
+
+    p = sub.add_parser("correct", help="run the SPH cases of a forced-radiation scene's [correction] table "
+                       "(cached runs reused) and fit the viscous correction -> HDF5")
+    p.add_argument("scene", help="forced-radiation scene file (TOML), e.g. examples/case130_radiation.toml")
+    p.add_argument("--out", help="output folder (default: the scene's run.output)")
+    p.add_argument("--quiet", action="store_true", help="no SPH progress bar")
+    p.set_defaults(func=_cmd_correct)
 
     p = sub.add_parser("info", help="print a scene's device, hydrostatics, PTO and waves")
     p.add_argument("scene", help="scene file (TOML)")

@@ -20,6 +20,7 @@ allowed. Sections and keys (defaults in brackets)::
     [run]    duration [s], dt [0.01 s], ramp_time [0 s], initial_heave [0 m], output [runs/NAME]
     [sph]    free-form; validated by the SPH tank builder (wectool.sph.wec)
     [study]  free-form; validated by the design study (wectool.study)
+    [correction] free-form; validated by ``wectool correct`` (wectool.correct)
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from .waves import IrregularWave, RegularWave
 
 TESTS = ("free_decay", "forced_radiation", "fixed_body_waves", "moving_body_waves")
 METHODS = ("bem", "frequency", "cummins", "sph")
-SECTIONS = ("scene", "device", "pto", "force", "waves", "tank", "bem", "run", "sph", "study")
+SECTIONS = ("scene", "device", "pto", "force", "waves", "tank", "bem", "run", "sph", "study", "correction")
 
 
 @dataclass(frozen=True)
