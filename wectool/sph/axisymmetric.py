@@ -23,15 +23,25 @@ swirl-free axisymmetric flow every field is even in r except u_r, which is odd, 
 mirrored fields are smooth through the axis and the 2D kernel sums stay complete there.
 In cylindrical coordinates
 
-    drho/dt = -rho*(du_r/dr + du_z/dz) - rho*u_r/r
-    du/dt   = -grad p / rho + g                 (the planar gradient: no hoop term)
+    drho/dt = -rho*(1/r)*div(r*v)               (div, grad: planar r-z operators)
+    dv/dt   = -grad p / rho + g                 (no hoop term in the pressure gradient)
 
-so the planar SPH operators of :mod:`physics` apply with neighbour masses m*w_j, plus the
-hoop term -rho_i*u_i/r_i of continuity (:func:`hoop_continuity`). The hoop parts of the
-artificial viscosity and of the delta-SPH diffusion (both numerical regularisations,
-O(h)) are left out. The fluid force on a boundary ring k is M_k*dv_k/dt; summed over a
-body its z component is the heave force, its radial components cancel around each ring.
-Weights use r >= ``r_min`` (dp/4): a ring cannot shrink to the axis.
+The momentum equation keeps the planar SPH gradient of :mod:`physics` (its p_a + p_b form
+is insensitive to the large hydrostatic background pressure; a hoop force p/r would have
+to cancel it to a fraction of a percent near the axis), with neighbour masses m*w_b.
+Continuity takes the divergence that is compatible with that gradient, i.e. the one for
+which the pressure work of the two exactly balances the internal energy change:
+
+    div_a v = sum_b A_b ((r_b/r_a)*v_b - v_a).grad_a W_ab       (r_b signed: mirror images
+                                                                  have r < 0)
+
+(the sum of r_b*v_b over a complete kernel is grad(r*v) to first order). The naive
+alternative, the planar divergence plus a separate hoop term -rho*u_r/r, is not
+compatible: tried here, it let the square lattice's settling noise grow into a jet on the
+axis within 3 s of still water. The hoop parts of the artificial viscosity and of the
+delta-SPH diffusion (both numerical regularisations, O(h)) are left out. The fluid force
+on a boundary ring k is M_k*dv_k/dt; summed over a body its z component is the heave
+force, its radial components cancel around each ring. Weights use r >= ``r_min`` (dp/4): a ring cannot shrink to the axis.
 """
 
 from __future__ import annotations
@@ -49,13 +59,6 @@ def meridian_weights(src, pos, r0, r_min, w):
     for k in prange(src.shape[0]):
         i = src[k]
         w[k] = r0[i] / max(abs(pos[0, i]), r_min)
-
-
-@njit(cache=True, parallel=True)
-def hoop_continuity(pos, vel, rho, nb, r_min, drho):
-    """Add the hoop term -rho*u_r/r [kg/m^3/s] to the fluid's continuity rates."""
-    for i in prange(nb, rho.shape[0]):
-        drho[i] -= rho[i] * vel[0, i] / max(pos[0, i], r_min)
 
 
 def ring_masses(particles) -> np.ndarray:

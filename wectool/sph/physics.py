@@ -32,18 +32,18 @@ from .neighbours import NeighbourList, cell_of, strip
 from .settings import Settings
 
 # indices into the constants vector handed to the kernels
-H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI = range(13)
+H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI, RMIN = range(14)
 
 
 def constants(s: Settings, c0: float) -> np.ndarray:
     """Flat float64 vector of the constants the kernels need (one compiled signature)."""
     h = s.h
     ad = alpha_d(h, s.dim)
-    c = np.zeros(13)
-    c[[H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI]] = (
+    c = np.zeros(14)
+    c[[H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI, RMIN]] = (
         h, s.mass, -5.0 * ad / h**2, s.rho0, c0 * c0 * s.rho0 / 7.0, c0, s.alpha,
         2.0 * s.delta * h * c0, 0.01 * h * h, -s.gravity, float(s.diffusion == "fourtakas"), ad,
-        float(s.axisymmetric))
+        float(s.axisymmetric), 0.25 * s.dp)
     return c
 
 
@@ -81,8 +81,10 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, start, lo, inv, ncx
              cst, ace, drho, viscmax, nfluid):
     """One fused pass over all targets: continuity + delta-SPH + momentum + viscosity.
 
-    Axisymmetric runs (cst[AXI] = 1): neighbour j weighs m*nw[j], its mass per unit
-    meridian area (:mod:`axisymmetric`); the hoop term of continuity is added by the runner.
+    Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): neighbour j weighs m*nw[j], its
+    mass per unit meridian area, and continuity takes the cylindrical divergence
+    (1/r_a) div(r v): v_b is replaced by (x_b/x_a)*v_b (x_a >= cst[RMIN]) in the
+    continuity sum (not in the viscosity).
 
     Writes ace (3, n) [m/s^2, no gravity], drho (n,) [kg/m^3/s], viscmax (n,) = max |mu_ab|
     [m/s] for the viscous time-step limit and nfluid (n,) = fluid neighbours within 2h.
@@ -93,12 +95,13 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, start, lo, inv, ncx
     h2x4, invh = 4.0 * h * h, 1.0 / h
     nc = ncx * ncy * ncz
     hydro = fourtakas * rho0 * gz / (c0 * c0)  # rho^H_b - rho^H_a = hydro*(z_b - z_a)
-    axi = cst[AXI] != 0.0
+    axi, rmin = cst[AXI] != 0.0, cst[RMIN]
     for i in prange(pos.shape[1]):
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
         ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
         rhoi = rho[i]
         invri = 1.0 / rhoi
+        inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
         pri = tait(rhoi, rho0, b) * invri  # p_a/rho_a
         ix, iy, iz = cell_of(xi, yi, zi, lo, inv, ncx, ncy, ncz)
         first_block = 1 if i < nb else 0  # boundary targets see the fluid block only
@@ -121,7 +124,11 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, start, lo, inv, ncx
                         rhoj = nrho[j]
                         invrj = 1.0 / rhoj
                         inv_r2 = 1.0 / (r2 + eta2)
-                        dr += f * vr
+                        if axi:  # cylindrical divergence: v_b -> (x_b/x_a) v_b
+                            sb = npos[0, j] * inv_xi
+                            dr += f * ((ui - sb * nvel[0, j]) * dx + (wi - sb * nvel[2, j]) * dz)
+                        else:
+                            dr += f * vr
                         coef = pri * invrj + npres[j] * invrj * invri  # (p_a + p_b)/(rho_a rho_b)
                         if vr < 0.0:
                             mu = h * vr * inv_r2

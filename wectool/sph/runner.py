@@ -20,7 +20,7 @@ import numba
 import numpy as np
 
 from ..errors import SceneError
-from .axisymmetric import hoop_continuity, ring_masses
+from .axisymmetric import ring_masses
 from .boundaries import mdbc_density
 from .generator import Case
 from .integrators import Symplectic, Verlet, cfl_dt
@@ -137,8 +137,6 @@ class Simulation:
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start,
                  *self.grid.args(), cst, self.ace, self.drho, self.viscmax, self.nfluid)
-        if self.settings.axisymmetric:
-            hoop_continuity(p.pos, p.vel, p.rho, p.nb, self.r_min, self.drho)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
         self.evaluations += 1
