@@ -159,3 +159,44 @@ def speed_accuracy(rows, path, title: str = "") -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)
+
+
+def validity_map(vmap, path, title: str = "") -> Path:
+    """Error of the linear and the corrected fast model against the reference over forcing
+    frequency [Hz] x amplitude [N] (wectool.validity.ValidityMap): colour = error, red line
+    = the threshold, hatched = SPH unreliable (heave below dp), markers = SPH records."""
+    plt = _pyplot()
+    from matplotlib.colors import LogNorm
+
+    fig, ax = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
+    ff, aa = np.meshgrid(vmap.frequency, vmap.amplitude)
+    finite = np.concatenate([vmap.err_linear[np.isfinite(vmap.err_linear)], vmap.err_corrected[np.isfinite(vmap.err_corrected)]])
+    lo = max(float(np.min(finite)) if finite.size else 1e-4, 1e-4)
+    hi = max(float(np.max(finite)) if finite.size else 1.0, 10 * lo, 2 * vmap.threshold)
+    norm = LogNorm(lo, hi)
+    for k, (name, err, col) in enumerate((("linear (potential flow)", vmap.err_linear, 3),
+                                         ("corrected linear", vmap.err_corrected, 4))):
+        a = ax[k]
+        pc = a.pcolormesh(ff, aa, np.ma.masked_invalid(err), norm=norm, cmap="viridis", shading="nearest")
+        if np.nanmax(err, initial=0) > vmap.threshold > np.nanmin(err, initial=np.inf):
+            a.contour(ff, aa, err, levels=[vmap.threshold], colors="r", linewidths=1.5)
+        bad = vmap.sph_unreliable.astype(float)
+        if bad.any():
+            a.contourf(ff, aa, bad, levels=[0.5, 1.5], colors="none", hatches=["xx"])
+            a.contour(ff, aa, bad, levels=[0.5], colors="w", linewidths=1.0, linestyles="--")
+        if len(vmap.sph):
+            a.scatter(vmap.sph[:, 1], vmap.sph[:, 0], c=vmap.sph[:, col], norm=norm, cmap="viridis",
+                      edgecolors="k", marker="o", s=70, label="SPH record (colour: error vs SPH)")
+            a.legend(loc="lower right", fontsize=8)
+        a.set_yscale("log")
+        a.set_xlabel("forcing frequency [Hz]")
+        a.set_title(f"{name}: |z - z_ref| / |z_ref|", fontsize=10)
+    ax[0].set_ylabel("forcing amplitude [N]")
+    fig.colorbar(pc, ax=ax, label="relative heave error [-]")
+    dp = "" if vmap.dp is None else f"; hatched: heave amplitude < dp = {vmap.dp:g} m (SPH unreliable)"
+    fig.suptitle((title + "\n" if title else "") + f"red: {100 * vmap.threshold:g} % departure from the nonlinear "
+                 f"Cummins reference (drag, friction, nonlinear hydrostatics){dp}", fontsize=10)
+    fig.subplots_adjust(top=0.84)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
