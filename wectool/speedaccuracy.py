@@ -47,44 +47,75 @@ def best_of(fn, repeat: int = 3, warm: bool = False):
     return best, out
 
 
-def fast_rows(scene, hydro, reference: dict, correction=None, t_start: float = 0.0) -> list[Row]:
-    """Frequency-domain and Cummins rows (linear and corrected) for a monochromatic scene.
+def _frequency_domain_z(model, scene, t):
+    """Steady heave z(t) [m] of the frequency-domain model for a monochromatic force or a
+    regular wave (crest at x = 0 at t = 0, as in the Cummins excitation)."""
+    if scene.waves is not None:
+        res = model.response_to_wave(scene.waves.height, scene.waves.period)
+        f = 1.0 / scene.waves.period
+    else:
+        w, amp = scene.force.spectrum()
+        res = model.response_to_force(amp[0], w[0])
+        f = scene.force.frequency
+    return np.real(complex(np.ravel(res.z)[0]) * np.exp(1j * 2 * np.pi * f * np.asarray(t)))
+
+
+def scene_frequency(scene) -> float:
+    """The driving frequency [Hz] of a monochromatic-force or regular-wave scene."""
+    return 1.0 / scene.waves.period if scene.waves is not None else scene.force.frequency
+
+
+def fast_rows(scene, hydro, reference: dict, correction=None, t_start: float = 0.0, dt: float = 0.01) -> list[Row]:
+    """Frequency-domain and Cummins rows (linear and corrected) for a scene driven by a
+    monochromatic force or a regular wave (with the scene's PI PTO, if any).
 
     ``reference`` holds "time" and "heave" of the reference record (e.g. an SPH run).
     """
     from .model import FrequencyModel
     from .timedomain import Cummins
 
-    f = scene.force.frequency
+    f = scene_frequency(scene)
     t_ref = reference["time"]
     keep = t_ref >= t_start
     t_ref, z_ref = t_ref[keep], reference["heave"][keep]
+    forcing = [x for x in (scene.force, scene.waves) if x is not None]
     rows = []
     for label, corr in (("linear", None), ("corrected", correction)):
         if label == "corrected" and corr is None:
             continue
-        model = FrequencyModel(scene.device, hydro, correction=corr)
-        wall, res = best_of(lambda: model.response_to_force(scene.force.amplitude, scene.force.omega), warm=True)
-        z = np.real(complex(np.ravel(res.z)[0]) * np.exp(1j * 2 * np.pi * f * t_ref))
+        model = FrequencyModel(scene.device, hydro, pto=scene.pto, correction=corr)
+        wall, z = best_of(lambda: _frequency_domain_z(model, scene, t_ref), warm=True)
         rows.append(Row("frequency domain", label, wall, *_errors(t_ref, z, t_ref, z_ref, f)))
         drag = getattr(corr, "cd", 0.0) if corr is not None else 0.0
-        solver = Cummins(scene.device, hydro, correction=corr)
-        wall, ts = best_of(lambda: solver.run(float(reference["time"][-1]), 0.01, [scene.force]), repeat=2, warm=True)
+        solver = Cummins(scene.device, hydro, pto=scene.pto, correction=corr, omega_ref=2 * np.pi * f)
+        wall, ts = best_of(lambda: solver.run(float(reference["time"][-1]), dt, forcing, ramp_time=scene.run.ramp_time),
+                           repeat=2, warm=True)
         rows.append(Row("Cummins", label + (f" (Cd = {drag:.2g})" if drag else ""), wall,
                         *_errors(ts.t, ts.z, t_ref, z_ref, f)))
     return rows
 
 
-def bem_rows(device, omega, depth, panel_sizes, frequency: float) -> list[Row]:
-    """BEM at several panel sizes: runtime and the relative error of Zi at ``frequency`` [Hz]
-    against the finest mesh (a convergence measure: no time record, so 1 - d1 is NaN)."""
+def bem_rows(device, omega, depth, panel_sizes, frequency: float, scene=None, reference: dict | None = None,
+             t_start: float = 0.0) -> list[Row]:
+    """BEM at several panel sizes: runtime and an error. Without a reference record: the
+    relative error of Zi at ``frequency`` [Hz] against the finest mesh (a convergence
+    measure; 1 - d1 is NaN). With ``scene`` and ``reference`` ("time", "heave"): the errors
+    of the frequency-domain heave computed from that mesh's coefficients."""
     from .bem import solve
     from .model import FrequencyModel
 
     results = []
-    for size in sorted(panel_sizes, reverse=True):
-        wall, hydro = best_of(lambda: solve(device, omega, depth=depth, panel_size=size), repeat=1, warm=True)
-        zi = complex(FrequencyModel(device, hydro).impedance(2 * np.pi * frequency))
-        results.append((size, wall, zi, hydro.mesh.get("panels", 0)))
-    ref = results[-1][2]
-    return [Row("BEM", f"{n} panels ({s:g} m)", w, abs(z - ref) / abs(ref), math.nan) for s, w, z, n in results]
+    sizes = sorted(panel_sizes, reverse=True)
+    solve(device, omega[:1], depth=depth, panel_size=sizes[0])  # numba compile / load, not timed
+    for size in sizes:
+        wall, hydro = best_of(lambda: solve(device, omega, depth=depth, panel_size=size), repeat=1)
+        results.append((size, wall, hydro, hydro.mesh.get("panels", 0)))
+    if reference is not None:
+        keep = reference["time"] >= t_start
+        t_ref, z_ref = reference["time"][keep], reference["heave"][keep]
+        return [Row("BEM", f"{n} panels ({s:g} m)", w,
+                    *_errors(t_ref, _frequency_domain_z(FrequencyModel(device, h, pto=scene.pto), scene, t_ref),
+                             t_ref, z_ref, frequency)) for s, w, h, n in results]
+    zi = [complex(FrequencyModel(device, h).impedance(2 * np.pi * frequency)) for _, _, h, _ in results]
+    return [Row("BEM", f"{n} panels ({s:g} m)", w, abs(z - zi[-1]) / abs(zi[-1]), math.nan)
+            for (s, w, _, n), z in zip(results, zi)]

@@ -1,0 +1,164 @@
+"""Speed against accuracy of every method on Case130 (forced radiation) and Case149 (waves + PI PTO).
+
+Rows, each timed here (SPH: its recorded wall time):
+    BEM at 3 meshes      (2 with --quick) the frequency-domain heave from that mesh's coefficients (runtime: the BEM)
+    frequency domain     linear and with the viscous correction (describing function)
+    Cummins              linear and with the correction as a true quadratic force
+    SPH                  at the quick preset's dp and one finer dp (through the SPH run cache)
+Error against the finest SPH run of the scene: the heave's first-harmonic amplitude error
+|A - A_ref| / A_ref and 1 - d1 (Willmott) over the comparison window (the record's second
+half in calm water; after the wave front's arrival in waves). One PNG per scene (runtime
+log x, error log y, one marker per method and setting) and a Markdown table.
+
+The correction: --correction FILE (e.g. from `wectool correct`), else fitted from the
+Case130 reference run (one amplitude: friction only, as in the design study).
+
+--quick: the cheap rows plus one coarse SPH run (Case130, dp 0.2 m, 4 s; under a minute on
+the 2-core machine, instant once cached). Case149 then has no SPH run: its amplitude
+reference is the published SPH heave amplitude (0.02 m at dp 0.02 m, Ropero-Giralda et
+al. 2021) and 1 - d1 is not available. Full runs take hours on this machine until the
+axisymmetric SPH mode (issue 9) makes the calm-water runs cheap; runs are cached, so a
+rerun costs only the fast rows.
+
+    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from wectool.cache import cached_bem, cached_sph
+from wectool.correction import ViscousCorrection, correction_from_runs
+from wectool.metrics import harmonic_fit, index_of_agreement
+from wectool.model import FrequencyModel
+from wectool.plots import speed_accuracy
+from wectool.scene import load_scene, scene_from_dict
+from wectool.speedaccuracy import Row, bem_rows, fast_rows, scene_frequency
+from wectool.sph.wec import options, read_series
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT.parent / "shared" / "reference" / "wavebot_paper.json"
+SCENES = {"Case130": ROOT / "examples" / "case130_radiation.toml", "Case149": ROOT / "examples" / "case149_closed_loop.toml"}
+PANELS = {"quick": (0.15, 0.1), "full": (0.15, 0.1, 0.06)}  # [m]
+
+
+def sph_scene(scene, dp: float, duration: float | None):
+    raw = copy.deepcopy(scene.raw)
+    raw.setdefault("sph", {})["dp"] = dp
+    if duration is not None:
+        raw["sph"]["duration"] = duration
+    return scene_from_dict(raw, base=scene.path.parent, path=scene.path)
+
+
+def comparison_start(series) -> float:
+    """The wave front's arrival (recorded by the SPH analysis) or half the record."""
+    return max(float(series["attrs"].get("comparison_start_s", 0.0)), 0.5 * float(series["time"][-1]))
+
+
+def sph_runs(scene, dps, duration, hydro) -> list:
+    """(dp, series) of the scene's SPH runs at each dp, through the SPH run cache."""
+    runs = []
+    for dp in dps:
+        run = sph_scene(scene, dp, duration)
+        print(f"{scene.name}: SPH dp = {dp:g} m, {options(run).duration:g} s ...", flush=True)
+        h5, reused = cached_sph(run, hydro, progress=False)
+        print(f"{scene.name}:   {'cached' if reused else 'ran'} {h5}", flush=True)
+        runs.append((dp, read_series(h5)))
+    return runs
+
+
+def scene_rows(scene, runs, correction, hydro, panels):
+    """All rows of one scene and the reference's description."""
+    f = scene_frequency(scene)
+    depth = scene.depth
+    rows = []
+    if runs:
+        dp_ref, ref = min(runs, key=lambda r: r[0])
+        t0 = comparison_start(ref)
+        ref_text = f"finest SPH run here, dp = {dp_ref:g} m"
+    else:
+        paper = json.loads(PAPER.read_text())["dynamic_case149_mask3"]
+        dp_ref, t0 = None, 0.0
+        t = np.linspace(0, 20 / f, 2001)
+        ref = {"time": t, "heave": paper["heave_amplitude_m"] * np.cos(2 * np.pi * f * t)}
+        ref_text = f"published SPH heave amplitude {paper['heave_amplitude_m']:g} m (dp {paper['sph_dp_cm']:g} cm); 1 - d1 n/a"
+    rows += bem_rows(scene.device, scene.bem.omega, depth, panels, f, scene=scene, reference=ref, t_start=t0)
+    rows += fast_rows(scene, hydro, ref, correction, t_start=t0)
+    if dp_ref is None:  # an amplitude-only reference has no phase or waveform to compare
+        rows = [Row(r.method, r.setting, r.runtime, r.amplitude_error, math.nan) for r in rows]
+    for dp, s in runs:
+        if dp == dp_ref:
+            rows.append(Row("SPH", f"dp = {dp:g} m (reference)", float(s["attrs"]["wall_s"]), math.nan, math.nan))
+            continue
+        keep = ref["time"] >= t0
+        z = np.interp(ref["time"][keep], s["time"], s["heave"])
+        a, a_ref = abs(harmonic_fit(ref["time"][keep], z, f)), abs(harmonic_fit(ref["time"][keep], ref["heave"][keep], f))
+        rows.append(Row("SPH", f"dp = {dp:g} m", float(s["attrs"]["wall_s"]), abs(a - a_ref) / a_ref,
+                        1 - index_of_agreement(z, ref["heave"][keep])))
+    return rows, ref_text
+
+
+def correction_from_reference(scene, hydro, runs):
+    """Friction fitted to the finest Case130 SPH run (one amplitude: no drag)."""
+    dp, s = min(runs, key=lambda r: r[0])
+    records = [{"time": s["time"], "force": s["pto_force"], "velocity": s["heave_velocity"], "signal": scene.force,
+                "label": f"Case130 SPH dp {dp:g} m", "dp": dp}]
+    return correction_from_runs(records, FrequencyModel(scene.device, hydro).impedance,
+                                scene.device.hydrostatics().waterplane_area, rho=scene.device.rho)
+
+
+def slug(text: str) -> str:
+    return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="cheap rows plus one coarse Case130 SPH run")
+    ap.add_argument("--out", default=str(ROOT / "runs" / "speed_accuracy"), help="folder for PNG and table")
+    ap.add_argument("--correction", help="ViscousCorrection HDF5 (default: fitted to the Case130 reference run)")
+    ap.add_argument("--dp", type=float, nargs="+", help="SPH dps (default: quick 0.2; full 0.10 0.08)")
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    plan = {"Case130": (args.dp or ([0.2] if args.quick else [0.10, 0.08]), 4.0 if args.quick else None),
+            "Case149": ([] if args.quick else (args.dp or [0.10, 0.08]), None)}
+    correction = ViscousCorrection.load(args.correction) if args.correction else None
+    table = ["| scene | method | setting | runtime [s] | amplitude error | 1 - d1 |", "|---|---|---|---|---|---|"]
+    lines = []
+    for name, path in SCENES.items():
+        scene = load_scene(path)
+        b = scene.bem
+        hydro = cached_bem(scene.device, b.omega, depth=scene.depth, panel_size=b.panel_size, lid=b.lid)
+        runs = sph_runs(scene, *plan[name], hydro)
+        if correction is None and name == "Case130":  # fitted to the reference run, used for both scenes
+            correction = correction_from_reference(scene, hydro, runs)
+            print(f"correction from the {min(r[0] for r in runs):g} m SPH run: b_f = {correction.b_f(1.0):.1f} N s/m, "
+                  f"Cd = {correction.cd:.3g} ({correction.notes or 'fitted'})")
+        rows, ref_text = scene_rows(scene, runs, correction, hydro, PANELS["quick" if args.quick else "full"])
+        png = speed_accuracy(rows, out / f"speed_accuracy_{name}.png", f"{name}: error against the {ref_text}")
+        print(f"\n{name} (reference: {ref_text}); wrote {png}")
+        for r in rows:
+            print(f"  {r.method:<17} {r.setting:<32} {r.runtime:10.3g} s   amplitude {r.amplitude_error:9.3g}   "
+                  f"1 - d1 {r.one_minus_d1:9.3g}")
+            table.append(f"| {name} | {r.method} | {r.setting} | {r.runtime:.3g} | {r.amplitude_error:.3g} | "
+                         f"{r.one_minus_d1:.3g} |")
+            key = f"{slug(name)}_{slug(r.method)}_{slug(r.setting)}"
+            lines.append(f"{key}_runtime: {r.runtime:.4g} s")
+            if math.isfinite(r.amplitude_error):
+                lines.append(f"{key}_amplitude_error: {r.amplitude_error:.4g} -")
+            if math.isfinite(r.one_minus_d1):
+                lines.append(f"{key}_one_minus_d1: {r.one_minus_d1:.4g} -")
+    (out / "speed_accuracy.md").write_text("\n".join(table) + "\n")
+    print(f"\nwrote {out / 'speed_accuracy.md'}\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
