@@ -10,7 +10,7 @@ import argparse
 import sys
 
 from . import __version__
-from .errors import InstabilityError, SceneError
+from .errors import InstabilityError, Interrupted, SceneError
 
 
 def _cmd_info(args) -> int:
@@ -51,11 +51,12 @@ def format_scene(scene) -> str:
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
 
 
-# `wectool run`: scene method -> (module, function(scene, out, hydro) -> written paths).
+# `wectool run`: scene method -> (module, function(scene, out, hydro) -> written paths,
+# the name stem of its files <out>/<scene>_<stem>.h5 and .png).
 RUNNERS = {
-    "frequency": ("wectool.model", "run_scene"),
-    "cummins": ("wectool.timedomain", "run_scene"),
-    "sph": ("wectool.sph.wec", "run_scene"),
+    "frequency": ("wectool.model", "run_scene", "frequency"),
+    "cummins": ("wectool.timedomain", "run_scene", "cummins"),
+    "sph": ("wectool.sph.wec", "run_scene", "sph"),
 }
 
 
@@ -78,15 +79,34 @@ def _cmd_run(args) -> int:
         scene = dataclasses.replace(scene, method=args.method)
     if scene.method not in RUNNERS:
         raise SceneError("scene.method", f"{scene.method!r} cannot be run here; `wectool run` knows {sorted(RUNNERS)}")
-    module, func = RUNNERS[scene.method]
+    module, func, stem = RUNNERS[scene.method]
+    if args.resume and scene.method != "sph":
+        raise SceneError("--resume", f"only SPH runs keep checkpoints; a {scene.method} run is simply run again")
+    check_outputs(scene, out, stem, args.overwrite, args.resume)
     hydro = None
     if args.hydro:
         from .model import scene_hydro
 
         hydro = scene_hydro(scene, args.hydro)
-    for path in getattr(importlib.import_module(module), func)(scene, out, hydro):
+    kwargs = {"resume": args.resume, "force": args.force} if scene.method == "sph" else {}
+    for path in getattr(importlib.import_module(module), func)(scene, out, hydro, **kwargs):
         print(f"wrote {path}")
     return 0
+
+
+def check_outputs(scene, out, stem: str, overwrite: bool, resume: bool) -> None:
+    """Refuse to replace a run's files (<out>/<scene>_<stem>.h5, .png) without --overwrite,
+    and to start an SPH run over an interrupted one's checkpoint without --resume or
+    --overwrite."""
+    if overwrite or resume:
+        return
+    for path in (out / f"{scene.name}_{stem}.h5", out / f"{scene.name}_{stem}.png"):
+        if path.exists():
+            raise SceneError(str(path), "already exists; pass --overwrite to replace it (or --out for another folder)")
+    for path in (out / f"{scene.name}_{stem}.checkpoint.h5", out / f"{scene.name}_{stem}.partial.h5"):
+        if path.exists():
+            raise SceneError(str(path), "an interrupted run left this file; continue it with --resume, "
+                             "or start over with --overwrite")
 
 
 def _cmd_gains(args) -> int:
@@ -170,11 +190,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="scene file (TOML)")
     p.set_defaults(func=_cmd_info)
 
-    p = sub.add_parser("run", help="run a scene with its method (frequency, cummins) -> HDF5 + PNG")
+    p = sub.add_parser("run", help="run a scene with its method (frequency, cummins, sph) -> HDF5 + PNG")
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="output folder (default: the scene's run.output)")
     p.add_argument("--hydro", help="HydroData HDF5 file to use instead of running the BEM")
     p.add_argument("--method", choices=sorted(RUNNERS), help="run with this method instead of the scene's")
+    p.add_argument("--overwrite", action="store_true", help="replace the files of an earlier run of the scene")
+    p.add_argument("--resume", action="store_true", help="SPH: continue an interrupted run from its checkpoint")
+    p.add_argument("--force", action="store_true", help="SPH: run even if the memory estimate exceeds the free memory")
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("gains", help="PI gain study (k_pto x b_pto) for a scene's waves -> HDF5 + PNG")
@@ -210,6 +233,10 @@ def main(argv=None) -> int:
     except InstabilityError as exc:
         print(f"wectool: unstable: {exc}", file=sys.stderr)
         return 3
+    except Interrupted as exc:
+        again = f"; continue with `wectool run {args.scene} --resume`" if args.command == "run" else ""
+        print(f"wectool: {exc}{again}", file=sys.stderr)
+        return 128 + exc.signum
     except KeyboardInterrupt:
         print("wectool: interrupted", file=sys.stderr)
         return 130

@@ -31,6 +31,16 @@ class InstabilityError(RuntimeError):
         super().__init__(f"{cause}: {message}" + (f" {advice}" if advice else ""))
 
 
+class Interrupted(RuntimeError):
+    """A run stopped by a signal after saving its state to ``path`` at time ``t`` [s]."""
+
+    def __init__(self, signum: int, t: float, path):
+        import signal
+
+        self.signum, self.t, self.path = signum, t, path
+        super().__init__(f"stopped by {signal.Signals(signum).name} at t = {t:.6g} s; state saved to {path}")
+
+
 def check_range(field: str, value, low=None, high=None, *, low_open=False, high_open=False):
     """Return float(value) if it is a finite number within [low, high], else raise SceneError."""
     import math

@@ -410,9 +410,8 @@ def run_scene(scene, out, hydro=None) -> list:
     Zi over the hydro band; writes ``<name>_frequency.h5`` and ``.png`` into ``out``."""
     from pathlib import Path
 
-    import h5py
-
     from . import plots
+    from .atomicio import atomic_h5, atomic_path
     from .control.pto import MonochromaticForce, MultisineForce
     from .waves import RegularWave
 
@@ -434,7 +433,7 @@ def run_scene(scene, out, hydro=None) -> list:
     w = np.linspace(*model.coeffs.band, 400)
     zi = model.impedance(w)
     h5 = out / f"{scene.name}_frequency.h5"
-    with h5py.File(h5, "w") as f:
+    with atomic_h5(h5) as f:
         f["band/omega"], f["band/Zi"] = w, zi
         for name in ("omega", "force", "z", "v", "f_pto"):
             f[f"response/{name}"] = np.atleast_1d(getattr(res, name))
@@ -442,8 +441,10 @@ def run_scene(scene, out, hydro=None) -> list:
         f["response"].attrs["stable"] = res.stable
         f.attrs["resonance_hz"] = model.resonance() / (2 * np.pi)
         f.attrs["units"] = "omega [rad/s], Zi [N s/m], force/f_pto [N], z [m], v [m/s], power [W]"
-    png = plots.response_spectrum(w / (2 * np.pi), zi, out / f"{scene.name}_frequency.png",
-                                  title=f"{scene.name}: intrinsic impedance", power=float(np.sum(res.power)))
+    png = out / f"{scene.name}_frequency.png"
+    with atomic_path(png) as tmp:
+        plots.response_spectrum(w / (2 * np.pi), zi, tmp, title=f"{scene.name}: intrinsic impedance",
+                                power=float(np.sum(res.power)))
     print(f"{scene.name}: resonance {model.resonance() / (2 * np.pi):.4f} Hz; "
           + "; ".join(f"{wi / (2 * np.pi):.3f} Hz: |z| = {abs(zz):.4g} m, |v| = {abs(vv):.4g} m/s, "
                       f"|F_pto| = {abs(ff):.4g} N" for wi, zz, vv, ff in

@@ -570,11 +570,12 @@ class TimeSeries:
         return float(-np.mean(self.f_pto[m] * self.v[m]))
 
     def save(self, path):
+        """Write the series to HDF5 ``path`` (atomically: temporary name, then renamed)."""
         import json
 
-        import h5py
+        from .atomicio import atomic_h5
 
-        with h5py.File(path, "w") as f:
+        with atomic_h5(path) as f:
             for name in self._FIELDS:
                 f.create_dataset(name, data=getattr(self, name))
             f.attrs["format"] = "wectool-timeseries"
@@ -696,6 +697,12 @@ class Cummins:
             done = _run_convolution(n, dt, z0, v0, f_half, k_half, int(self.memory / dt), *common)
         t = t_half[::2]
         if done < n:
+            if not np.all(np.isfinite(out[done, :2])):
+                bad = np.flatnonzero(~np.isfinite(f_half))
+                where = (f"the forcing is not finite from t = {t_half[bad[0]]:.3f} s" if bad.size
+                         else f"the state became non-finite at t = {t[done]:.3f} s")
+                raise InstabilityError("nan", where + ".", "Check the force signal and the wave, and that the "
+                                       "hydrodynamic coefficients are finite.")
             closed = self.pto is not None
             raise InstabilityError(
                 "divergent closed loop" if closed else "divergent response",
@@ -714,6 +721,7 @@ def run_scene(scene, out, hydro=None) -> list:
     from pathlib import Path
 
     from . import plots
+    from .atomicio import atomic_path
     from .model import scene_hydro
 
     hydro = hydro if hydro is not None else scene_hydro(scene)
@@ -724,8 +732,9 @@ def run_scene(scene, out, hydro=None) -> list:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     h5 = ts.save(out / f"{scene.name}_cummins.h5")
-    png = plots.time_series(ts, out / f"{scene.name}_cummins.png", title=f"{scene.name}: Cummins, "
-                            f"state-space radiation order {solver.rad.order}")
+    png = out / f"{scene.name}_cummins.png"
+    with atomic_path(png) as tmp:
+        plots.time_series(ts, tmp, title=f"{scene.name}: Cummins, state-space radiation order {solver.rad.order}")
     pto = (f", max |F_pto| = {np.max(np.abs(ts.f_pto)):.4g} N, mean absorbed power over the second half "
            f"{ts.mean_power(r.duration / 2):.4g} W") if scene.pto is not None else ""
     print(f"{scene.name}: {len(ts.t) - 1} steps of {r.dt:g} s; max |z| = {np.max(np.abs(ts.z)):.4g} m{pto}")

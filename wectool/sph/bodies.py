@@ -310,6 +310,32 @@ class RigidBody:
         p.vel[:, idx] = self.V[:, None] + np.cross(self.W, arm, axis=0)
         p.ghost[:, idx] = self.R @ self._ghost0[:, p.ids[idx] - self._id0]
 
+    # -- checkpoints ---------------------------------------------------------------------
+
+    STATE = ("X", "V", "R", "W", "fluid_force", "fluid_moment", "_ghost0", "_id0")
+
+    def state(self) -> dict:
+        """Motion state, the symplectic predictor's saved start of step, the attached
+        ghost vectors, and the state of any external force that has one (the PI
+        controller and the prescribed signals have none: they are functions of t, z, v)."""
+        from .checkpoint import attrs_state
+
+        out = attrs_state(self, self.STATE)
+        if self._saved is not None:
+            out["saved"] = dict(zip("XVRW", (a.copy() for a in self._saved)))
+        out["forces"] = {str(k): f.state() for k, f in enumerate(self.forces) if hasattr(f, "state")}
+        return out
+
+    def restore(self, state: dict) -> None:
+        from .checkpoint import attrs_restore
+
+        attrs_restore(self, state, self.STATE)
+        saved = state.get("saved")
+        self._saved = None if saved is None else tuple(np.array(saved[k]) for k in "XVRW")
+        for k, f in enumerate(self.forces):
+            if hasattr(f, "restore"):
+                f.restore(state["forces"][str(k)])
+
     # -- output --------------------------------------------------------------------------
 
     COLUMNS = {"heave": 1, "heave_velocity": 1, "position": 3, "velocity": 3, "rotation": 3,

@@ -46,6 +46,13 @@ class Symplectic:
     def permute(self, perm) -> None:
         """Nothing carries over between steps."""
 
+    def state(self) -> dict:
+        """Checkpoint state: none (pos0, vel0, rho0 are scratch within a step)."""
+        return {}
+
+    def restore(self, state: dict) -> None:
+        """Nothing to restore."""
+
     def predict(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
         f = p.fluid
         self.pos0[:], self.vel0[:], self.rho0[:] = p.pos, p.vel, p.rho
@@ -76,6 +83,14 @@ class Verlet:
         if self.vel_old is not None:
             self.vel_old = np.ascontiguousarray(self.vel_old[:, perm])
             self.rho_old = self.rho_old[perm]
+
+    def state(self) -> dict:
+        """Checkpoint state: the step count and v^{n-1}, rho^{n-1} (None before step 1)."""
+        return {"count": self.count, "vel_old": self.vel_old, "rho_old": self.rho_old}
+
+    def restore(self, state: dict) -> None:
+        self.count = int(state["count"])
+        self.vel_old, self.rho_old = state.get("vel_old"), state.get("rho_old")
 
     def step(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
         f = p.fluid

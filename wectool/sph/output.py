@@ -106,11 +106,17 @@ def sample(sim, probes) -> dict:
 
 class SeriesWriter:
     """Appends rows of named columns to an HDF5 file and flushes after each row, so a
-    killed run keeps what it wrote. Datasets: /time (n,), /<name> (n, width)."""
+    killed run keeps what it wrote. Datasets: /time (n,), /<name> (n, width).
 
-    def __init__(self, path, widths: dict, attrs: dict | None = None):
+    ``resume_at`` [s]: reopen the existing file of a run restored from a checkpoint at
+    that time and drop its rows after it (written after the checkpoint)."""
+
+    def __init__(self, path, widths: dict, attrs: dict | None = None, resume_at: float | None = None):
         import h5py
 
+        if resume_at is not None:
+            self._reopen(Path(path), widths, resume_at)
+            return
         self.file = h5py.File(Path(path), "w")
         self.file.create_dataset("time", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
         for name, w in widths.items():
@@ -119,6 +125,24 @@ class SeriesWriter:
         for k, v in (attrs or {}).items():
             self.file.attrs[k] = v
         self.n = 0
+
+    def _reopen(self, path: Path, widths: dict, t: float) -> None:
+        import h5py
+
+        try:
+            self.file = h5py.File(path, "a")
+            self.n = int(np.searchsorted(self.file["time"][()], t, side="right"))
+        except (OSError, KeyError) as exc:
+            raise SceneError("--resume", f"the series file {path} cannot be continued ({exc}); "
+                             "start over with --overwrite") from None
+        missing = [name for name in widths if name not in self.file]
+        if missing:
+            self.file.close()
+            raise SceneError("--resume", f"the series file {path} has no column {missing[0]}")
+        self.file["time"].resize((self.n,))
+        for name, w in widths.items():
+            self.file[name].resize((self.n, w))
+        self.file.flush()
 
     def append(self, t: float, values: dict) -> None:
         self.n += 1

@@ -234,11 +234,13 @@ class Simulation:
 
     def run(self, t_end: float, *, output=None, every: float | None = None,
             snapshots=None, snapshot_every: float | None = None, progress: bool = True,
-            callback=None) -> "Simulation":
+            callback=None, checkpoint=None) -> "Simulation":
         """Advance to ``t_end`` [s]. Writes probe/force time series to ``output`` (HDF5)
         every ``every`` seconds, particle snapshots to ``snapshots`` (a path stem: .h5
         and numbered .vtu files) every ``snapshot_every`` seconds; ``callback(sim)`` is
-        called after each step."""
+        called after each step. ``checkpoint``: a :class:`checkpoint.Checkpointer`, which
+        saves the state after the callback at its interval and, on SIGINT/SIGTERM, saves
+        it and stops the run with :class:`checkpoint.Interrupted`."""
         writer = None
         if output is not None:
             widths = {pr.name: KINDS[pr.kind] for pr in self.probes}
@@ -248,6 +250,8 @@ class Simulation:
         next_out, next_snap, n_snap = self.t, self.t, 0
         ev0, wall0 = self.particle_evaluations, self.wall_time
         try:
+            if checkpoint is not None:
+                checkpoint.start(self)
             while self.t < t_end - 1e-12:
                 if writer is not None and self.t >= next_out - 1e-12:
                     writer.append(self.t, self.sample())
@@ -260,6 +264,8 @@ class Simulation:
                 dt = self.step()
                 if callback is not None:
                     callback(self)
+                if checkpoint is not None:
+                    checkpoint.after_step(self)
                 if bar is not None:
                     rate = (self.particle_evaluations - ev0) / max(self.wall_time - wall0, 1e-9)
                     bar.set_postfix_str(f"t={self.t:.4f}s dt={dt:.2e}s n={self.particles.n} "
@@ -269,11 +275,52 @@ class Simulation:
             if writer is not None:
                 writer.append(self.t, self.sample())
         finally:
+            if checkpoint is not None:
+                checkpoint.stop()
             if writer is not None:
                 writer.close()
             if bar is not None:
                 bar.close()
         return self
+
+    # -- checkpoints (wectool.sph.checkpoint) --------------------------------------------
+
+    VIEW_STRUCTURE = ("src", "flip", "shift", "start")  # rebuilt identically from the state
+
+    def state(self) -> dict:
+        """The dynamic state after a step: every set field of the particles, the run's
+        numpy arrays, the neighbour view's values, the time-step counters and the
+        integrator's state (the hooks' states are added by :mod:`checkpoint`)."""
+        from dataclasses import fields
+
+        p, nl = self.particles, self.neighbours
+        return {"particles": {f.name: getattr(p, f.name) for f in fields(p)},
+                "arrays": {k: v for k, v in vars(self).items() if isinstance(v, np.ndarray)},
+                "view": {f.name: getattr(nl, f.name) for f in fields(nl) if f.name not in
+                         self.VIEW_STRUCTURE and isinstance(getattr(nl, f.name), np.ndarray)},
+                "scalars": {k: getattr(self, k) for k in ("t", "dt", "dt_first", "steps",
+                                                          "evaluations", "wall_time")},
+                "integrator": self.integrator.state()}
+
+    def restore(self, state: dict) -> None:
+        """Set the state of :meth:`state` (a run built from the same case and settings):
+        the neighbour view is rebuilt from it, then refilled with the saved values."""
+        for name, value in state["particles"].items():
+            setattr(self.particles, name, np.array(value) if isinstance(value, np.ndarray) else value)
+        for name, value in state["arrays"].items():
+            setattr(self, name, np.array(value))
+        for name, value in state["scalars"].items():
+            setattr(self, name, value)
+        self.integrator.restore(state["integrator"])
+        with self._threads():
+            self._neighbour_cells()
+        for name, value in state["view"].items():
+            view = getattr(self.neighbours, name)
+            if view.shape == value.shape:
+                view[...] = value  # in place: an aliased view shares the particle arrays
+            else:
+                setattr(self.neighbours, name, np.array(value))
+        self.forces = self._group_forces()
 
 
 def _progress(sim, t_end):

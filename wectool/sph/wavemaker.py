@@ -253,6 +253,30 @@ class Piston:
         self.x_corr += self.u_corr * dt
         return eta_t
 
+    # -- checkpoints ----------------------------------------------------------------------
+
+    STATE = ("_ready", "x_corr", "u_corr", "err_f", "err_mean", "gauge_distance", "gain",
+             "filter_time", "drift_time", "delay", "gauge_amp", "gauge_z", "eta_offset")
+
+    def state(self) -> dict:
+        """Absorption state: the correction, its filters, the delayed-error history, the
+        gauge set-up (with its still-water offset), and the recorded history."""
+        from .checkpoint import attrs_state
+
+        out = attrs_state(self, self.STATE)
+        if hasattr(self, "_errors"):
+            out["errors"] = np.array(self._errors, float).reshape(-1, 2)
+        out["history"] = np.array(self.history, float).reshape(-1, 5)
+        return out
+
+    def restore(self, state: dict) -> None:
+        from .checkpoint import attrs_restore
+
+        attrs_restore(self, state, self.STATE)
+        if "errors" in state:
+            self._errors = deque((float(t), float(e)) for t, e in state["errors"])
+        self.history = [tuple(float(v) for v in row) for row in state["history"]]
+
     # -- the hook -------------------------------------------------------------------------
 
     def __call__(self, sim, t: float, dt: float) -> None:

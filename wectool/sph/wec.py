@@ -12,13 +12,31 @@ scene's force/PTO acting on the float every time step, and writes
     <out>/<name>_sph.png  heave, velocity and forces against the Cummins prediction for the
                           same scene (BEM coefficients), with Willmott's d1.
 
+While it runs the series goes to ``<name>_sph.partial.h5`` (flushed at every row) and
+the full state to ``<name>_sph.checkpoint.h5`` (:mod:`checkpoint`) every
+``checkpoint_wall`` seconds of wall time and ``checkpoint_every`` seconds of simulated
+time, and on SIGINT/SIGTERM; ``run_scene(..., resume=True)`` continues from the
+checkpoint (the series file is cut back to the checkpoint time) and gives the same
+series as an uninterrupted run, bit for bit at a fixed thread count. A finished run
+moves the series into place and deletes its checkpoint; an unstable one keeps the last
+good checkpoint.
+
+Before a run the particle count and the memory it needs (:func:`memory_needed`) are
+printed, and a run that would not fit in the available memory is refused unless
+``allow_large`` (or ``force``). dp must resolve the float (radius >= 2 dp, draft >= dp)
+and, in waves, the wavelength (>= 10 dp).
+
 The [sph] table of the scene (validated here): preset ("quick" | "paper"), dp [m],
 duration [s] (overrides run.duration), coefsound, coefh, alpha, cfl, every [s] (output
-interval), threads (numba threads). A preset fills what the table leaves out.
+interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
+checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what
+the table leaves out.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import time
 from dataclasses import dataclass
@@ -26,6 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomicio import atomic_path, move_into_place, remove_stale
 from ..errors import InstabilityError, SceneError, check_range
 from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
@@ -36,7 +55,13 @@ PRESETS = {
     "quick": {"dp": 0.10, "coefsound": 3.0, "max_duration": 10.0},
     "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
 }
-KEYS = ("preset", "dp", "duration", "coefsound", "coefh", "alpha", "cfl", "every", "threads")
+KEYS = ("preset", "dp", "duration", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
+        "checkpoint_every", "checkpoint_wall", "allow_large")
+# Memory of a run: the process (Python, numpy, numba and the compiled kernels, 190 MB RSS
+# measured) plus, per particle, 750 B marginal RSS measured on the radiation tank between
+# dp = 0.1 and 0.06 m (27k and 112k particles; `python benchmarks/sph_memory.py`), rounded
+# up to 1 kB for the copy a checkpoint restore reads.
+BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1000.0
 
 
 @dataclass(frozen=True)
@@ -52,6 +77,9 @@ class SphOptions:
     cfl: float
     every: float
     threads: int | None
+    checkpoint_every: float | None = None
+    checkpoint_wall: float | None = 600.0
+    allow_large: bool = False
 
     def settings(self, depth: float) -> Settings:
         return Settings(dim=3, dp=self.dp, coefsound=self.coefsound, coefh=self.coefh,
@@ -75,6 +103,12 @@ def options(scene) -> SphOptions:
     threads = raw.get("threads")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
         raise SceneError("sph.threads", f"{threads!r}; expected an integer >= 1")
+    allow_large = raw.get("allow_large", False)
+    if not isinstance(allow_large, bool):
+        raise SceneError("sph.allow_large", f"{allow_large!r}; expected true or false")
+    intervals = {k: None if raw.get(k, d) is None else check_range(f"sph.{k}", raw.get(k, d), 0.0, None, low_open=True)
+                 for k, d in (("checkpoint_every", None), ("checkpoint_wall", 600.0))}
+    check_resolution(scene, dp)
     defaults = Settings()
     return SphOptions(
         preset=preset, dp=dp, duration=duration,
@@ -83,7 +117,66 @@ def options(scene) -> SphOptions:
         alpha=check_range("sph.alpha", raw.get("alpha", defaults.alpha), 0.0, 1.0),
         cfl=check_range("sph.cfl", raw.get("cfl", defaults.cfl), 0.0, 1.0, low_open=True),
         every=check_range("sph.every", raw.get("every", 0.02), 0.0, 10.0, low_open=True),
-        threads=threads)
+        threads=threads, allow_large=allow_large, **intervals)
+
+
+def check_resolution(scene, dp: float) -> None:
+    """dp against the float (radius >= 2 dp, draft >= dp) and, in waves, the wavelength
+    (>= 10 dp; a warning below 2 particles per wave height)."""
+    hull = scene.device.hull
+    if hull.max_radius < 2 * dp or hull.draft < dp:
+        raise SceneError("sph.dp", f"{dp:g} m does not resolve the float (radius {hull.max_radius:g} m, "
+                         f"draft {hull.draft:g} m); allowed dp <= {min(hull.max_radius / 2, hull.draft):.3g} m")
+    if scene.waves is None:
+        return
+    from ..waves import wavenumber
+
+    w = scene.waves
+    period = getattr(w, "period", None) or w.tp
+    length = 2 * math.pi / float(wavenumber(2 * math.pi / period, w.depth, w.g))
+    if length < 10 * dp:
+        raise SceneError("sph.dp", f"{dp:g} m leaves {length / dp:.1f} particles per wavelength "
+                         f"({length:.3g} m); allowed dp <= {length / 10:.3g} m")
+    height = getattr(w, "height", None) or w.hs
+    if height < 2 * dp:
+        print(f"{scene.name}: warning: the wave height {height:g} m spans {height / dp:.2g} particles "
+              f"(dp = {dp:g} m); SPH damps such a wave, refine dp to <= {height / 2:.3g} m for its height")
+
+
+def available_memory() -> float | None:
+    """Memory [B] a new allocation can get without swapping (psutil if installed, else
+    MemAvailable of /proc/meminfo); None where unknown."""
+    try:
+        import psutil
+
+        return float(psutil.virtual_memory().available)
+    except ImportError:
+        pass
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    return None
+
+
+def memory_needed(particles: int) -> float:
+    """Estimated peak memory [B] of a run of ``particles`` particles (see BYTES_PER_PARTICLE)."""
+    return BASE_MEMORY + BYTES_PER_PARTICLE * particles
+
+
+def check_memory(scene, opts: SphOptions, tank, force: bool = False) -> None:
+    """Print the particles and the memory the run needs; refuse it (SceneError) when that
+    exceeds the available memory, unless sph.allow_large or ``force``."""
+    nf, nb = tank.particles
+    need, avail = memory_needed(nf + nb), available_memory()
+    print(f"{scene.name}: {nf + nb} particles ({nf} fluid + {nb} boundary), about {need / 1e9:.3g} GB of memory"
+          + ("" if avail is None else f" ({avail / 1e9:.3g} GB available)"), flush=True)
+    if avail is not None and need > avail and not (opts.allow_large or force):
+        raise SceneError("sph.dp", f"{opts.dp:g} m gives {nf + nb} particles needing about {need / 1e9:.3g} GB, "
+                         f"more than the {avail / 1e9:.3g} GB available; coarsen dp (memory ~ 1/dp^3) or run "
+                         "anyway with sph.allow_large = true or --force")
 
 
 def build_tank(scene, opts: SphOptions):
@@ -106,15 +199,23 @@ class Recorder:
     """Runner callback: writes the Simulation's sample and the bodies' records every
     ``every`` seconds to a :class:`SeriesWriter`."""
 
-    def __init__(self, path, sim, bodies, every: float, attrs: dict):
+    def __init__(self, path, sim, bodies, every: float, attrs: dict, resume: dict | None = None):
         widths = {f"force/{k}": 3 for k in sim.group_ids}
         widths.update({f"probe/{pr.name}": KINDS[pr.kind] for pr in sim.probes})
         for b in bodies:
             widths.update(b.widths())
-        self.writer = SeriesWriter(path, widths, attrs)
         self.sim, self.bodies, self.every = sim, bodies, every
+        if resume is not None:  # a restored run: continue the file after its checkpoint time
+            self.writer = SeriesWriter(path, widths, resume_at=sim.t)
+            self.next = resume["next"]
+            return
+        self.writer = SeriesWriter(path, widths, attrs)
         self.next = sim.t
         self(sim)
+
+    def state(self) -> dict:
+        """For a checkpoint: the time of the next row."""
+        return {"next": self.next}
 
     def __call__(self, sim) -> None:
         if sim.t < self.next - 1e-12:
@@ -126,7 +227,8 @@ class Recorder:
         self.writer.append(sim.t, values)
         self.next += self.every
 
-    def close(self) -> None:
+    def close(self, attrs: dict | None = None) -> None:
+        self.writer.file.attrs.update(attrs or {})
         self.writer.close()
 
 
@@ -248,52 +350,97 @@ def _frequency(scene) -> float | None:
     return None
 
 
-def run_scene(scene, out=None, hydro=None, progress: bool = True) -> list:
-    """Run a scene's SPH tank; returns the written paths (HDF5, PNG). See the module doc."""
+def output_paths(scene, out) -> dict:
+    """The files of a scene's SPH run in folder ``out``: series, plot, and while it runs the
+    partial series and the checkpoint."""
+    out = Path(out)
+    return {"series": out / f"{scene.name}_sph.h5", "plot": out / f"{scene.name}_sph.png",
+            "partial": out / f"{scene.name}_sph.partial.h5", "checkpoint": out / f"{scene.name}_sph.checkpoint.h5"}
+
+
+def fingerprint(scene) -> str:
+    """Hash of what a checkpoint depends on: the scene without its durations, output folder,
+    thread count and checkpoint settings (those may change between the run and its resume)."""
+    raw = json.loads(json.dumps(scene.raw, default=str))
+    for section, keys in (("run", ("duration", "output")),
+                          ("sph", ("duration", "threads", "checkpoint_every", "checkpoint_wall", "allow_large"))):
+        for k in keys:
+            raw.get(section, {}).pop(k, None)
+    return hashlib.sha256(json.dumps(raw, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: bool = False,
+              force: bool = False) -> list:
+    """Run a scene's SPH tank; returns the written paths (HDF5, PNG). See the module doc.
+    ``resume``: continue from the run's checkpoint; ``force``: run even if the memory
+    estimate exceeds the available memory."""
+    from . import checkpoint
+    from .tank import estimate
+
     opts = options(scene)
     if opts.threads is not None:
         import numba
 
         numba.set_num_threads(min(opts.threads, numba.config.NUMBA_NUM_THREADS))
     out = Path(out if out is not None else scene.run.output)
+    paths = output_paths(scene, out)
+    saved = checkpoint.load(paths["checkpoint"], full=False) if resume else None
+    if saved is not None and saved["extra"].get("scene") != fingerprint(scene):
+        raise SceneError("--resume", f"{paths['checkpoint']} was written for another version of the scene "
+                         "(only durations, threads and checkpoint settings may change); start over with --overwrite")
     out.mkdir(parents=True, exist_ok=True)
+    remove_stale(paths["checkpoint"])
     tank = build_tank(scene, opts)
+    check_memory(scene, opts, tank, force)
     sim = tank.simulation()
     print(f"{scene.name}: {tank.description}; c0 = {sim.c0:.3g} m/s")
-    from .tank import estimate
-
-    est = estimate(sim, opts.duration)
-    print(f"{scene.name}: {est['particles']} particles, dt = {est['dt']:.3g} s, {est['steps']} steps for "
-          f"{opts.duration:g} s, {est['particle_steps_per_s']:.3g} particle-steps/s -> about "
-          f"{est['wall_s'] / 60:.1f} min", flush=True)
-    h5 = out / f"{scene.name}_sph.h5"
+    t_start = 0.0 if saved is None else float(saved["t"])
+    est = estimate(sim, opts.duration - t_start)
+    print(f"{scene.name}: dt = {est['dt']:.3g} s, {est['steps']} steps for {opts.duration - t_start:g} s, "
+          f"{est['particle_steps_per_s']:.3g} particle-steps/s -> about {est['wall_s'] / 60:.1f} min", flush=True)
     attrs = {"dp": opts.dp, "c0": sim.c0, "preset": opts.preset, "particles": sim.particles.n,
              "scene": scene.name, "units": "SI: t [s], heave [m], velocity [m/s], force [N], moment [N m]"}
     # the estimate advanced the run a little: restart from a fresh tank for a clean record
     tank = build_tank(scene, opts)
     sim = tank.simulation()
-    rec = Recorder(h5, sim, tank.bodies, opts.every, attrs)
+    wall_before = 0.0
+    if saved is None:
+        for name in ("partial", "checkpoint"):
+            paths[name].unlink(missing_ok=True)
+        rec = Recorder(paths["partial"], sim, tank.bodies, opts.every, attrs)
+    else:
+        extra = checkpoint.restore(sim, paths["checkpoint"])
+        wall_before = float(extra.get("wall_s", 0.0))
+        print(f"{scene.name}: resumed from {paths['checkpoint']} at t = {sim.t:.6g} s (step {sim.steps})")
+        rec = Recorder(paths["partial"], sim, tank.bodies, opts.every, attrs, resume=extra["recorder"])
     t0 = time.perf_counter()
+    cp = checkpoint.Checkpointer(paths["checkpoint"], opts.checkpoint_every, opts.checkpoint_wall,
+                                 extra=lambda: {"recorder": rec.state(), "scene": fingerprint(scene),
+                                                "wall_s": wall_before + time.perf_counter() - t0})
     failure = None
     try:
-        sim.run(opts.duration, progress=progress, callback=rec)
+        sim.run(opts.duration, progress=progress, callback=rec, checkpoint=cp)
     except InstabilityError as exc:  # keep and compare what was computed, then report it
         failure = exc
     finally:
-        wall = time.perf_counter() - t0
-        rec.writer.file.attrs.update({"steps": sim.steps, "wall_s": wall, "t_end": sim.t,
-                                      "particle_steps_per_s": sim.particles.n * sim.steps / max(wall, 1e-9)})
-        rec.close()
-    paths = analyse(scene, h5, tank, hydro, title=f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})"
-                    + ("" if failure is None else f", stopped at t = {sim.t:.2f} s"))
+        wall = wall_before + time.perf_counter() - t0
+        rec.close({"steps": sim.steps, "wall_s": wall, "t_end": sim.t,
+                   "particle_steps_per_s": sim.particles.n * sim.steps / max(wall, 1e-9)})
+    result = analyse(scene, paths["partial"], tank, hydro, png=paths["plot"],
+                     title=f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})"
+                     + ("" if failure is None else f", stopped at t = {sim.t:.2f} s"))
+    result[0] = move_into_place(paths["partial"], paths["series"])
     if failure is not None:
+        if cp.written is not None or paths["checkpoint"].is_file():
+            print(f"{scene.name}: the last good state is kept in {paths['checkpoint']}")
         raise failure
-    return paths
+    paths["checkpoint"].unlink(missing_ok=True)
+    return result
 
 
-def analyse(scene, h5, tank, hydro=None, title: str = "") -> list:
+def analyse(scene, h5, tank, hydro=None, title: str = "", png=None) -> list:
     """Compare a written SPH record with the fast model (d1 into the file's attributes) and
-    plot it; returns [h5, png]."""
+    plot it (to ``png``, default: beside ``h5``); returns [h5, png]."""
     h5 = Path(h5)
     series = read_series(h5)
     fixed = scene.test == "fixed_body_waves"
@@ -306,7 +453,9 @@ def analyse(scene, h5, tank, hydro=None, title: str = "") -> list:
         with h5py.File(h5, "a") as f:
             f.attrs.update(d1)
             f.attrs["comparison_start_s"] = t_start
-    png = plot(series, ts, d1, h5.with_suffix(".png"), title or scene.name, fixed, t_start)
+    png = Path(h5.with_suffix(".png") if png is None else png)
+    with atomic_path(png) as tmp:
+        plot(series, ts, d1, tmp, title or scene.name, fixed, t_start)
     a = series["attrs"]
     print(f"{scene.name}: {a['steps']} steps to t = {series['time'][-1]:.3f} s in {a['wall_s']:.0f} s "
           f"({a['particle_steps_per_s']:.3g} particle-steps/s); max |z| = {np.max(np.abs(series['heave'])):.4g} m"

@@ -1,0 +1,194 @@
+"""SPH checkpoints: a restored run continues bit for bit (one thread), a killed `wectool run`
+resumes to the same time series as an uninterrupted one, SIGTERM saves and stops cleanly."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numba
+import numpy as np
+import pytest
+
+from wectool import wavebot
+from wectool.errors import SceneError
+from wectool.sph import checkpoint
+from wectool.sph.flume import flume
+from wectool.sph.settings import Settings
+from wectool.waves import RegularWave
+
+from conftest import analytic_hydro
+
+# A radiation tank at dp = 0.3 m (1448 particles, ~100 steps to 1 s): float on a PI PTO,
+# driven by a monochromatic force; a checkpoint every 0.1 s of simulated time.
+SCENE = """
+[scene]
+name = "tiny"
+test = "forced_radiation"
+method = "sph"
+[device]
+preset = "wavebot"
+[pto]
+k_pto = 3527.0
+b_pto = -1754.0
+[force]
+signal = "monochromatic"
+amplitude = {amplitude}
+frequency = 0.6
+[tank]
+depth = 1.5
+[run]
+duration = 1.0
+[sph]
+dp = 0.3
+every = 0.02
+threads = 1
+checkpoint_every = {every}
+"""
+COLUMNS = ("time", "body/body/heave", "body/body/velocity", "body/body/fluid_force",
+           "body/body/pto_force", "force/floor")
+
+
+@pytest.fixture
+def one_thread():
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    yield
+    numba.set_num_threads(before)
+
+
+def _flume_sim():
+    """2D flume (1824 particles): Verlet (re-synchronised every 7 steps), piston with
+    active absorption and a recorded history, damping zone."""
+    f = flume(RegularWave(0.03, 1.0, depth=0.3), 0.03, ramp=0.5,
+              settings=Settings(dim=2, integrator="verlet", verlet_every=7))
+    f.piston.record = True
+    return f.simulation()
+
+
+def test_restored_run_is_bit_identical(tmp_path, one_thread):
+    whole = _flume_sim()
+    for _ in range(300):
+        whole.step()
+    first = _flume_sim()
+    for _ in range(150):
+        first.step()
+    path = checkpoint.save(first, tmp_path / "c.h5", {"note": "x"})
+    second = _flume_sim()
+    assert checkpoint.restore(second, path) == {"note": "x"}
+    assert (second.t, second.steps, second.integrator.count) == (first.t, 150, 150)
+    for _ in range(150):
+        second.step()
+    for name in ("pos", "vel", "rho", "ids"):
+        np.testing.assert_array_equal(getattr(second.particles, name), getattr(whole.particles, name))
+    assert second.t == whole.t and second.dt_first == whole.dt_first
+    a, b = whole.hooks[0], second.hooks[0]
+    assert a.x_corr != 0.0 and b.x_corr == a.x_corr and b.err_mean == a.err_mean  # AWAS was acting
+    assert b.history == a.history
+
+
+def test_every_particle_field_is_saved(tmp_path, one_thread):
+    """Fields added to Particles later (e.g. an axisymmetric r0) need no change here."""
+    sim = _flume_sim()
+    sim.step()
+    sim.particles.r0 = np.arange(sim.particles.n, dtype=float)
+    state = checkpoint.load(checkpoint.save(sim, tmp_path / "c.h5"))
+    np.testing.assert_array_equal(state["particles"]["r0"], sim.particles.r0)
+    assert state["particles"]["nb"] == sim.particles.nb and state["t"] == sim.t
+    assert state["hooks"]["0"]["type"] == "Piston"
+
+
+def test_checkpoint_of_another_run_is_refused(tmp_path, one_thread):
+    sim = _flume_sim()
+    path = checkpoint.save(sim, tmp_path / "c.h5")
+    other = flume(RegularWave(0.03, 1.0, depth=0.3), 0.05).simulation()
+    with pytest.raises(SceneError, match="particles"):
+        checkpoint.restore(other, path)
+    with pytest.raises(SceneError, match="no checkpoint"):
+        checkpoint.load(tmp_path / "none.h5")
+
+
+def _case(tmp_path, amplitude=800.0, every=0.1):
+    (tmp_path / "s.toml").write_text(SCENE.format(amplitude=amplitude, every=every))
+    if not (tmp_path / "hydro.h5").exists():
+        analytic_hydro(wavebot()).save(tmp_path / "hydro.h5")
+
+
+def _wectool(tmp_path, out, *extra):
+    return [sys.executable, "-m", "wectool.cli", "run", str(tmp_path / "s.toml"), "--out", str(tmp_path / out),
+            "--hydro", str(tmp_path / "hydro.h5"), *extra]
+
+
+def _start_and_signal(tmp_path, out, sig, after_t: float):
+    """Start a run, send ``sig`` once a checkpoint past ``after_t`` exists, wait for it."""
+    proc = subprocess.Popen(_wectool(tmp_path, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ckpt = tmp_path / out / "tiny_sph.checkpoint.h5"
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and time.monotonic() < deadline:
+        try:
+            if ckpt.is_file() and checkpoint.load(ckpt, full=False)["t"] >= after_t:
+                break
+        except SceneError:  # being replaced just now
+            pass
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run finished before it could be interrupted"
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    return proc.returncode, err
+
+
+def _series(path) -> dict:
+    with h5py.File(path, "r") as f:
+        return {k: f[k][()] for k in COLUMNS}
+
+
+def test_sigkill_then_resume_gives_the_uninterrupted_series(tmp_path):
+    _case(tmp_path)
+    ref = subprocess.run(_wectool(tmp_path, "ref"), capture_output=True, text=True)
+    assert ref.returncode == 0, ref.stderr
+    code, _ = _start_and_signal(tmp_path, "run", signal.SIGKILL, 0.3)
+    assert code == -signal.SIGKILL
+    out = tmp_path / "run"
+    assert not (out / "tiny_sph.h5").exists()  # nothing under the final name yet
+    partial = _series(out / "tiny_sph.partial.h5")  # readable after SIGKILL
+    t_ckpt = checkpoint.load(out / "tiny_sph.checkpoint.h5", full=False)["t"]
+    assert partial["time"][-1] >= t_ckpt >= 0.3
+    again = subprocess.run(_wectool(tmp_path, "run"), capture_output=True, text=True)
+    assert again.returncode == 2 and "--resume" in again.stderr and "Traceback" not in again.stderr
+    resumed = subprocess.run(_wectool(tmp_path, "run", "--resume"), capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"resumed from {out / 'tiny_sph.checkpoint.h5'} at t = " in resumed.stdout
+    a, b = _series(tmp_path / "ref" / "tiny_sph.h5"), _series(out / "tiny_sph.h5")
+    assert len(a["time"]) == 51
+    for k in COLUMNS:
+        np.testing.assert_array_equal(b[k], a[k], err_msg=k)
+    assert sorted(p.name for p in out.iterdir()) == ["tiny_sph.h5", "tiny_sph.png"]
+
+
+def test_sigterm_saves_the_state_and_stops_cleanly(tmp_path):
+    _case(tmp_path)
+    code, err = _start_and_signal(tmp_path, "run", signal.SIGTERM, 0.2)
+    out = tmp_path / "run"
+    assert code == 128 + signal.SIGTERM, err
+    assert "Traceback" not in err and "stopped by SIGTERM at t = " in err and "--resume" in err
+    state = checkpoint.load(out / "tiny_sph.checkpoint.h5")
+    with h5py.File(out / "tiny_sph.partial.h5", "r") as f:  # saved where the run stopped
+        assert f["time"][-1] <= state["t"] == f.attrs["t_end"] and f.attrs["steps"] == state["steps"]
+    assert state["t"] > 0.2 and state["hooks"]["0"]["type"] == "RigidBody"
+    assert state["scalars"]["steps"] == state["steps"] and "X" in state["hooks"]["0"]
+
+
+def test_unstable_run_keeps_the_last_good_checkpoint(tmp_path):
+    """A 1e5 N force throws the float out of the tank at t ~ 0.3 s."""
+    _case(tmp_path, amplitude=1.0e5, every=0.02)
+    proc = subprocess.run(_wectool(tmp_path, "run"), capture_output=True, text=True)
+    assert proc.returncode == 3 and "wectool: unstable: " in proc.stderr and "Traceback" not in proc.stderr
+    out = tmp_path / "run"
+    assert "the last good state is kept in" in proc.stdout
+    t_fail = h5py.File(out / "tiny_sph.h5", "r").attrs["t_end"]
+    t_ckpt = checkpoint.load(out / "tiny_sph.checkpoint.h5", full=False)["t"]
+    assert 0.0 < t_ckpt < t_fail
