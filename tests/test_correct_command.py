@@ -44,6 +44,14 @@ def test_correct_runs_the_cases_then_reuses_the_cache(tmp_path, monkeypatch, cap
     corr = ViscousCorrection.load(out / "correction.h5")
     assert [r["dp"] for r in corr.provenance["runs"]] == [0.25, 0.25]
     assert len(corr.observations["residual"]) == 2
+    # the correction's SPH runs become points of the validity map
+    assert cli.main(["validity", str(scene), "--correction", str(out / "correction.h5"), "--out", str(out),
+                     "--amplitudes", "100", "800", "2", "--frequencies", "1.5", "2.0", "2"]) == 0
+    assert "2 SPH points" in capsys.readouterr().out
+    import h5py
+
+    with h5py.File(out / "tiny_validity.h5", "r") as f:
+        assert sorted(f["sph"][:, 0]) == [400.0, 800.0] and f.attrs["dp"] == 0.25
 
     import wectool.sph.wec as wec
 

@@ -162,6 +162,30 @@ def _cmd_correct(args) -> int:
     return 0
 
 
+def _cmd_validity(args) -> int:
+    import numpy as np
+
+    from .correction import ViscousCorrection
+    from .model import Correction
+    from .sph.wec import options
+    from .validity import scene_validity
+
+    scene, out = _scene_and_out(args)
+    corr = ViscousCorrection.load(args.correction) if args.correction else Correction(b_f=args.b_f, cd=args.cd)
+    amps = np.geomspace(args.amplitudes[0], args.amplitudes[1], int(args.amplitudes[2]))
+    lo, hi, n = args.frequencies if args.frequencies else (scene.bem.f_min, scene.bem.f_max, 12)
+    dp = args.dp if args.dp is not None else options(scene).dp
+    vmap, paths = scene_validity(scene, corr, amps, np.linspace(lo, hi, int(n)), out, dp=dp)
+    for name, err in (("linear", vmap.err_linear), ("corrected", vmap.err_corrected)):
+        print(f"{name}: {100 * np.mean(err > vmap.threshold):.0f} % of the grid departs by more than "
+              f"{100 * vmap.threshold:g} % from the nonlinear Cummins reference")
+    print(f"SPH unreliable (heave < dp = {dp:g} m) on {100 * np.mean(vmap.sph_unreliable):.0f} % of the grid; "
+          f"{len(vmap.sph)} SPH points")
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wectool",
@@ -185,6 +209,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="output folder (default: the scene's run.output)")
     p.add_argument("--quiet", action="store_true", help="no SPH progress bar")
     p.set_defaults(func=_cmd_correct)
+
+    p = sub.add_parser("validity", help="map of where the linear and corrected fast models depart from the "
+                       "nonlinear reference (forcing amplitude x frequency) -> HDF5 + PNG")
+    p.add_argument("scene", help="scene file (TOML): its device, [bem] band, tank depth and [sph] dp")
+    p.add_argument("--out", help="output folder (default: the scene's run.output)")
+    p.add_argument("--correction", help="ViscousCorrection HDF5 (from `wectool correct`); its SPH runs become points")
+    p.add_argument("--cd", type=float, default=0.0, help="quadratic drag coefficient without --correction")
+    p.add_argument("--b-f", type=float, default=0.0, help="linear friction [N s/m] without --correction")
+    p.add_argument("--amplitudes", type=float, nargs=3, default=(10.0, 5000.0, 12), metavar=("MIN", "MAX", "N"),
+                   help="forcing amplitudes [N], log-spaced")
+    p.add_argument("--frequencies", type=float, nargs=3, metavar=("MIN", "MAX", "N"),
+                   help="forcing frequencies [Hz] (default: the [bem] band, 12)")
+    p.add_argument("--dp", type=float, help="SPH particle spacing [m] for the unreliable region (default: the scene's)")
+    p.set_defaults(func=_cmd_validity)
 
     p = sub.add_parser("info", help="print a scene's device, hydrostatics, PTO and waves")
     p.add_argument("scene", help="scene file (TOML)")

@@ -205,6 +205,7 @@ def correction_from_runs(runs, bem_impedance, area: float, rho: float = 1000.0, 
         deltas.append(zi.real - zb.real)
         factors.append(cv)
         rows.append({"label": str(run.get("label", "")), "dp": run.get("dp"), "omega": w.tolist(),
+                     "force_amplitude": float(np.max(np.abs(run["signal"].spectrum()[1]))),
                      "zi_re": zi.real.tolist(), "zi_im": zi.imag.tolist(), "zi_bem_re": zb.real.tolist(),
                      "v_factor": float(cv[0])})
     corr = fit_correction(np.concatenate(omegas), np.concatenate(deltas), np.concatenate(factors), area, rho,

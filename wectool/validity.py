@@ -138,3 +138,45 @@ def validity_map(device, hydro, correction, amplitudes, frequencies, dp: float |
         zc = complex(np.ravel(corrected.response_to_force(a, 2 * math.pi * f).z)[0])
         rows.append((a, f, abs(zs), abs(zl - zs) / abs(zs), abs(zc - zs) / abs(zs)))
     return ValidityMap(amps, freqs, z_ref, e_lin, e_cor, threshold, dp, np.array(rows, float).reshape(-1, 5))
+
+
+def sph_points(correction) -> list[dict]:
+    """SPH records behind a ViscousCorrection (its provenance's monochromatic runs whose
+    files still exist), as ``validity_map`` sph_records."""
+    from pathlib import Path
+
+    from .sph.wec import read_series
+
+    out = []
+    for run in getattr(correction, "provenance", {}).get("runs", []):
+        path = Path(run.get("label", ""))
+        if len(run.get("omega", [])) == 1 and "force_amplitude" in run and path.is_file():
+            s = read_series(path)
+            out.append({"amplitude": run["force_amplitude"], "frequency": run["omega"][0] / (2 * math.pi),
+                        "time": s["time"], "heave": s["heave"]})
+    return out
+
+
+def scene_validity(scene, correction, amplitudes, frequencies, out, dp: float | None = None):
+    """The map for a scene's device (BEM from the scene's [bem] band at the tank depth,
+    cached), with the SPH points of the correction; writes <name>_validity.h5 and .png."""
+    from pathlib import Path
+
+    from . import plots
+    from .cache import cached_bem
+    from .sph.tank import RADIATION_DEPTH
+
+    depth = RADIATION_DEPTH if math.isinf(scene.depth) else scene.depth
+    b = scene.bem
+    lo, hi = float(np.min(frequencies)), float(np.max(frequencies))
+    if lo < b.f_min or hi > b.f_max:
+        raise SceneError("validity.frequencies", f"[{lo:g}, {hi:g}] Hz leaves the [bem] band [{b.f_min:g}, {b.f_max:g}] Hz")
+    hydro = cached_bem(scene.device, b.omega, depth=depth, panel_size=b.panel_size, lid=b.lid)
+    vmap = validity_map(scene.device, hydro, correction, amplitudes, frequencies, dp=dp,
+                        sph_records=sph_points(correction))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    h5 = vmap.save(out / f"{scene.name}_validity.h5")
+    png = plots.validity_map(vmap, out / f"{scene.name}_validity.png",
+                             f"{scene.device.name}, depth {depth:g} m: Cd = {getattr(correction, 'cd', 0.0):.3g}")
+    return vmap, [h5, png]
