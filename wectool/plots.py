@@ -192,11 +192,11 @@ def validity_map(vmap, path, title: str = "") -> Path:
         a.set_xlabel("forcing frequency [Hz]")
         a.set_title(f"{name}: |z - z_ref| / |z_ref|", fontsize=10)
     ax[0].set_ylabel("forcing amplitude [N]")
-    fig.colorbar(pc, ax=ax, label="relative heave error [-]")
+    fig.subplots_adjust(top=0.84, right=0.88, wspace=0.08)
+    fig.colorbar(pc, cax=fig.add_axes([0.9, 0.11, 0.015, 0.73]), label="relative heave error [-]")
     dp = "" if vmap.dp is None else f"; hatched: heave amplitude < dp = {vmap.dp:g} m (SPH unreliable)"
     fig.suptitle((title + "\n" if title else "") + f"red: {100 * vmap.threshold:g} % departure from the nonlinear "
                  f"Cummins reference (drag, friction, nonlinear hydrostatics){dp}", fontsize=10)
-    fig.subplots_adjust(top=0.84)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)
