@@ -4,7 +4,7 @@ Rows, each timed here (SPH: its recorded wall time):
     BEM at 3 meshes      (2 with --quick) the frequency-domain heave from that mesh's coefficients (runtime: the BEM)
     frequency domain     linear and with the viscous correction (describing function)
     Cummins              linear and with the correction as a true quadratic force
-    SPH                  at the quick preset's dp and one finer dp (through the SPH run cache)
+    SPH                  at the quick preset's dp and 0.75 of it (through the SPH run cache)
 Error against the finest SPH run of the scene: the heave's first-harmonic amplitude error
 |A - A_ref| / A_ref and 1 - d1 (Willmott) over the comparison window (the record's second
 half in calm water; after the wave front's arrival in waves). One PNG per scene (runtime
@@ -20,7 +20,7 @@ al. 2021) and 1 - d1 is not available. Full runs take hours on this machine unti
 axisymmetric SPH mode (issue 9) makes the calm-water runs cheap; runs are cached, so a
 rerun costs only the fast rows.
 
-    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE]
+    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp ...]
 """
 
 from __future__ import annotations
@@ -123,21 +123,28 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="cheap rows plus one coarse Case130 SPH run")
     ap.add_argument("--out", default=str(ROOT / "runs" / "speed_accuracy"), help="folder for PNG and table")
     ap.add_argument("--correction", help="ViscousCorrection HDF5 (default: fitted to the Case130 reference run)")
-    ap.add_argument("--dp", type=float, nargs="+", help="SPH dps (default: quick 0.2; full 0.10 0.08)")
+    ap.add_argument("--scenes", nargs="+", choices=sorted(SCENES), default=sorted(SCENES), help="which scenes")
+    ap.add_argument("--dp", type=float, nargs="+",
+                    help="SPH dps (default: --quick 0.2 m for Case130; else the quick preset's dp and 0.75 of it)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    plan = {"Case130": (args.dp or ([0.2] if args.quick else [0.10, 0.08]), 4.0 if args.quick else None),
-            "Case149": ([] if args.quick else (args.dp or [0.10, 0.08]), None)}
+    def plan(scene):
+        """(dps, duration) of the scene's SPH runs: --quick one coarse short Case130 run; else
+        the quick preset's dp (of the mode the scene runs in) and 0.75 of it."""
+        if args.quick:
+            return (args.dp or [0.2], 4.0) if scene.force is not None else ([], None)
+        dp = options(scene).dp
+        return args.dp or [dp, round(0.75 * dp, 4)], None
     correction = ViscousCorrection.load(args.correction) if args.correction else None
     table = ["| scene | method | setting | runtime [s] | amplitude error | 1 - d1 |", "|---|---|---|---|---|---|"]
     lines = []
-    for name, path in SCENES.items():
-        scene = load_scene(path)
+    for name in args.scenes:
+        scene = load_scene(SCENES[name])
         b = scene.bem
         hydro = cached_bem(scene.device, b.omega, depth=scene.depth, panel_size=b.panel_size, lid=b.lid)
-        runs = sph_runs(scene, *plan[name], hydro)
-        if correction is None and name == "Case130":  # fitted to the reference run, used for both scenes
+        runs = sph_runs(scene, *plan(scene), hydro)
+        if correction is None and runs and scene.force is not None:  # fitted to the reference run, used for both scenes
             correction = correction_from_reference(scene, hydro, runs)
             print(f"correction from the {min(r[0] for r in runs):g} m SPH run: b_f = {correction.b_f(1.0):.1f} N s/m, "
                   f"Cd = {correction.cd:.3g} ({correction.notes or 'fitted'})")
