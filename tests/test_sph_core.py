@@ -81,6 +81,50 @@ def test_mdbc_reproduces_linear_density(dim):
     np.testing.assert_allclose(p.rho[b][near], want[near], rtol=0, atol=1e-6)
 
 
+
+def _all_pairs_rates(p, s, c0):
+    """Accelerations (no gravity), continuity rates and fluid-neighbour counts by the
+    formulas of :mod:`physics`, every pair of particles evaluated directly (numpy)."""
+    h, m, rho0 = s.h, s.mass, s.rho0
+    x, v, rho = p.pos.T, p.vel.T, p.rho
+    prs = c0 * c0 * rho0 / 7 * ((rho / rho0) ** 7 - 1)
+    r = x[:, None, :] - x[None, :, :]
+    r2 = (r**2).sum(axis=2)
+    q = np.sqrt(r2) / h
+    fluid = np.arange(p.n) >= p.nb
+    pair = (q < 2) & (r2 > 1e-18) & (fluid[:, None] | fluid[None, :])  # no boundary-boundary
+    f = np.where(pair, -5 * kernels.alpha_d(h, s.dim) / h**2 * np.clip(1 - q / 2, 0, 1) ** 3, 0)
+    vr = ((v[:, None, :] - v[None, :, :]) * r).sum(axis=2)
+    eta2 = 0.01 * h * h
+    visc = np.where(vr < 0, -s.alpha * c0 * h * vr / (r2 + eta2) * 2 / (rho[:, None] + rho[None, :]), 0)
+    coef = m * f * ((prs[:, None] + prs[None, :]) / np.outer(rho, rho) + visc)
+    ace = -(coef[:, :, None] * r).sum(axis=1)
+    ff = pair & fluid[:, None] & fluid[None, :]
+    psi = rho[None, :] - rho[:, None] + rho0 * -s.gravity / c0**2 * r[:, :, 2]
+    diff = 2 * s.delta * h * c0 * psi * f * r2 / (r2 + eta2) * m / rho[None, :]
+    drho = (m * f * vr).sum(axis=1) - np.where(ff, diff, 0).sum(axis=1)
+    return ace.T, drho, (pair & fluid[None, :]).sum(axis=1)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_pair_symmetric_interactions_match_all_pairs(threads):
+    """The pair-symmetric kernel (each pair once, reactions to both particles through
+    per-thread accumulators) against every pair evaluated directly: disordered, moving
+    fluid in a DBC tank."""
+    case, s = tank_case(2, 0.02, 0.3, 0.2, boundary="dbc", threads=threads)
+    rng = np.random.default_rng(5)
+    pts, _, surf = case.fluid[0]
+    case.fluid[0] = (pts + rng.uniform(-0.2, 0.2, pts.shape) * 0.02 * [1, 0, 1],
+                     rng.normal(0, 0.1, pts.shape) * [1, 0, 1], surf)
+    sim = sph.Simulation(case, s)
+    p = sim.particles
+    ace, drho, nfluid = _all_pairs_rates(p, s, sim.c0)
+    got = sim.ace.copy()
+    got[:, p.fluid] -= sim.gravity[:, None]
+    np.testing.assert_allclose(got, ace, rtol=0, atol=1e-9 * np.abs(ace).max())
+    np.testing.assert_allclose(sim.drho, drho, rtol=0, atol=1e-9 * np.abs(drho).max())
+    assert np.array_equal(sim.nfluid, nfluid)
+
 def test_time_series_and_snapshots(tmp_path):
     case, s = tank_case(2, 0.04, 0.4, 0.2)
     probes = [sph.Probe("p", "pressure", (0.2, 0, 0.05)), sph.Probe("eta", "elevation", (0.2, 0, 0)),

@@ -89,36 +89,37 @@ def mdbc_density(pos, ghost, active, nb, npos, nrho, nw, start, lo, inv, ncx, nc
             for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
                 for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
                     c_lo, c_hi = strip(xg, yg, zg, cy, cz, lo, inv, ncx, ncy, h2x4)
-                    for j in range(start[nc + c_lo], start[nc + c_hi]):
-                        dx, dy, dz = npos[0, j] - xg, npos[1, j] - yg, npos[2, j] - zg
-                        r2 = dx * dx + dy * dy + dz * dz
-                        if r2 >= h2x4:
-                            continue
-                        q = np.sqrt(r2) * invh
-                        v = m * nw[j] / nrho[j] if axi else m / nrho[j]
-                        w = wendland(q, ad) * v
-                        f = -wendland_f(q, fk) * v  # grad_g W(x_g - x_j) = -f*(x_j - x_g)
-                        gx, gy, gz = f * dx, f * dy, f * dz
-                        a[0, 0] += w
-                        a[0, 1] += dx * w
-                        a[0, 2] += dy * w
-                        a[0, 3] += dz * w
-                        a[1, 0] += gx
-                        a[2, 0] += gy
-                        a[3, 0] += gz
-                        a[1, 1] += gx * dx
-                        a[1, 2] += gx * dy
-                        a[1, 3] += gx * dz
-                        a[2, 1] += gy * dx
-                        a[2, 2] += gy * dy
-                        a[2, 3] += gy * dz
-                        a[3, 1] += gz * dx
-                        a[3, 2] += gz * dy
-                        a[3, 3] += gz * dz
-                        rhs[0] += w * nrho[j]
-                        rhs[1] += gx * nrho[j]
-                        rhs[2] += gy * nrho[j]
-                        rhs[3] += gz * nrho[j]
+                    for blk in range(1, 4, 2):  # fluid: real and halo blocks
+                        for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
+                            dx, dy, dz = npos[0, j] - xg, npos[1, j] - yg, npos[2, j] - zg
+                            r2 = dx * dx + dy * dy + dz * dz
+                            if r2 >= h2x4:
+                                continue
+                            q = np.sqrt(r2) * invh
+                            v = m * nw[j] / nrho[j] if axi else m / nrho[j]
+                            w = wendland(q, ad) * v
+                            f = -wendland_f(q, fk) * v  # grad_g W(x_g - x_j) = -f*(x_j - x_g)
+                            gx, gy, gz = f * dx, f * dy, f * dz
+                            a[0, 0] += w
+                            a[0, 1] += dx * w
+                            a[0, 2] += dy * w
+                            a[0, 3] += dz * w
+                            a[1, 0] += gx
+                            a[2, 0] += gy
+                            a[3, 0] += gz
+                            a[1, 1] += gx * dx
+                            a[1, 2] += gx * dy
+                            a[1, 3] += gx * dz
+                            a[2, 1] += gy * dx
+                            a[2, 2] += gy * dy
+                            a[2, 3] += gy * dz
+                            a[3, 1] += gz * dx
+                            a[3, 2] += gz * dy
+                            a[3, 3] += gz * dz
+                            rhs[0] += w * nrho[j]
+                            rhs[1] += gx * nrho[j]
+                            rhs[2] += gy * nrho[j]
+                            rhs[3] += gz * nrho[j]
             if a[0, 0] <= 0.0:
                 continue
             shepard = rhs[0] / a[0, 0]

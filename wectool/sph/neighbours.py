@@ -5,12 +5,15 @@ step the particles are counting-sorted by the key ``block*ncells + cell`` (block
 boundary, 1 = fluid), so the particles of a cell, and of a whole x-row of cells, are one
 contiguous index range ``start[key] .. start[key_end]``. A pair loop therefore visits
 (2*reach + 1)^2 contiguous x-strips (3D; 2*reach + 1 in 2D) instead of (2*reach + 1)^3
-cells, allocates nothing per pair, and a boundary target can skip the boundary block.
+cells and allocates nothing per pair.
 
 The sorted "neighbour view" (``NeighbourList``) also holds halo particles: periodic images
 and symmetry-plane mirrors of the real particles near those planes. Each view entry k is
 an affine image of a real particle: ``pos = flip*pos[src] + shift``, ``vel = flip*vel[src]``
-(flip = -1 on a mirrored axis). The view is rebuilt once per time step and refilled from
+(flip = -1 on a mirrored axis). Halos have blocks of their own (2 = boundary halo, 3 =
+fluid halo; ``start`` has 4*ncells + 1 entries), so the view's first n entries are the real
+particles in the state's order: view index == particle index, which the pair-symmetric
+loop of :func:`physics.interact` relies on. The view is rebuilt once per time step and refilled from
 the state at every force evaluation, so the symplectic predictor and corrector share one
 cell list; particles move ~0.01h per half step, and the Wendland kernel's fifth-order
 zero at 2h makes pairs that cross the searched range meanwhile negligible.
@@ -87,7 +90,7 @@ class NeighbourList:
     src: np.ndarray  # (m,) index of the real particle behind each entry
     flip: np.ndarray  # (3, m) +1/-1
     shift: np.ndarray  # (3, m) [m]
-    start: np.ndarray  # (2*ncells + 1,) first entry of each (block, cell) key
+    start: np.ndarray  # (4*ncells + 1,) first entry of each (block, cell) key
     pos: np.ndarray  # (3, m) filled by gather_kinematics
     vel: np.ndarray  # (3, m)
     rho: np.ndarray  # (m,) filled by physics.gather_density
@@ -98,7 +101,7 @@ class NeighbourList:
 
     @property
     def nb(self) -> int:
-        """Number of boundary entries (they come first)."""
+        """Number of real boundary entries (they come first)."""
         return int(self.start[self.grid.ncells])
 
     def refresh(self, particles: Particles) -> None:
@@ -229,8 +232,9 @@ def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
     sort_particles (``start`` is its cell start array); ``r_min`` [m]: radius floor of the
     axisymmetric weights."""
     src, flip, shift = _halos(particles, h, periodic, symmetry)
-    m = src.shape[0]
-    if m == particles.n:  # no halos: the view is the state itself
+    m, n, nc = src.shape[0], particles.n, grid.ncells
+    if m == n:  # no halos: the view is the state itself
+        start = np.concatenate([start, np.full(2 * nc, n, np.int64)])  # empty halo blocks
         nl = NeighbourList(grid, src, flip, shift, start, particles.pos, particles.vel,
                            particles.rho, np.empty(m), aliased=True, r_min=r_min)
         nl.refresh(particles)
@@ -239,8 +243,9 @@ def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
     gather_kinematics(src, flip, shift, particles.pos, particles.vel, pos, vel)
     keys = np.empty(m, np.int64)
     cell_keys(pos, 0, *grid.args()[:-1], keys)  # nb = 0: every key in block 1 ...
-    keys -= np.where(src < particles.nb, grid.ncells, 0)  # ... boundary entries to block 0
-    perm, start = counting_sort(keys, 2 * grid.ncells)
+    keys -= np.where(src < particles.nb, nc, 0)  # ... boundary entries to block 0,
+    keys[n:] += 2 * nc  # ... and halos to blocks 2 and 3, after every real particle
+    perm, start = counting_sort(keys, 4 * nc)
     nl = NeighbourList(grid, src[perm], np.ascontiguousarray(flip[:, perm]),
                        np.ascontiguousarray(shift[:, perm]), start, pos, vel,
                        np.empty(m), np.empty(m), r_min=r_min)

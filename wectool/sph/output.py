@@ -50,18 +50,19 @@ def interpolate(points, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, n
         for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
             for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
                 c_lo, c_hi = strip(x, y, z, cy, cz, lo, inv, ncx, ncy, 4.0 * h * h)
-                for j in range(start[nc + c_lo], start[nc + c_hi]):
-                    r2 = (npos[0, j] - x) ** 2 + (npos[1, j] - y) ** 2 + (npos[2, j] - z) ** 2
-                    if r2 >= 4.0 * h * h:
-                        continue
-                    w = wendland(np.sqrt(r2) / h, ad) * m / nrho[j]
-                    if axi:
-                        w *= nw[j]
-                    acc[0] += w
-                    acc[1] += w * npres[j]
-                    acc[2] += w * nvel[0, j]
-                    acc[3] += w * nvel[1, j]
-                    acc[4] += w * nvel[2, j]
+                for blk in range(1, 4, 2):  # fluid: real and halo blocks
+                    for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
+                        r2 = (npos[0, j] - x) ** 2 + (npos[1, j] - y) ** 2 + (npos[2, j] - z) ** 2
+                        if r2 >= 4.0 * h * h:
+                            continue
+                        w = wendland(np.sqrt(r2) / h, ad) * m / nrho[j]
+                        if axi:
+                            w *= nw[j]
+                        acc[0] += w
+                        acc[1] += w * npres[j]
+                        acc[2] += w * nvel[0, j]
+                        acc[3] += w * nvel[1, j]
+                        acc[4] += w * nvel[2, j]
         out[k, 0] = acc[0]
         for c in range(1, 5):
             out[k, c] = acc[c] / acc[0] if acc[0] > 0 else 0.0

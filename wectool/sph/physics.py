@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -72,19 +73,39 @@ def gather_density(src, rho, k0, k1, cst, copy, nrho, npres):
 
 
 def refresh_density(nl: NeighbourList, rho, cst, boundary_only=False) -> None:
-    gather_density(nl.src, rho, 0, nl.nb if boundary_only else nl.src.shape[0], cst,
-                   not nl.aliased, nl.rho, nl.p)
+    """Densities and pressures of the view entries (only the boundary blocks, real and
+    halo, if ``boundary_only``)."""
+    nc = nl.grid.ncells
+    ranges = ((0, nl.nb), (int(nl.start[2 * nc]), int(nl.start[3 * nc]))) if boundary_only \
+        else ((0, nl.src.shape[0]),)
+    for k0, k1 in ranges:
+        if k1 > k0:
+            gather_density(nl.src, rho, k0, k1, cst, not nl.aliased, nl.rho, nl.p)
+
+
+# per-thread accumulator slots of a particle (one cache line)
+_AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 
 @njit(cache=True, parallel=True)
-def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, ncz, reach,
-             cst, ace, drho, viscmax, nfluid):
-    """One fused pass over all targets: continuity + delta-SPH + momentum + viscosity.
+def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, start, lo, inv,
+             ncx, ncy, ncz, reach, cst, threads, ace, drho, viscmax, nfluid):
+    """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity.
 
-    Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): neighbour j weighs m*nw[j], its
-    mass per unit meridian area, and continuity takes the cylindrical divergence
-    (1/r_a) div(r v): v_b is replaced by (x_b/x_a)*v_b (x_a >= cst[RMIN]) in the
-    continuity sum (not in the viscosity).
+    Every pair term is evaluated once and applied to both particles (the pair terms are
+    antisymmetric in r_ab, symmetric in v_ab.r_ab): fluid target a visits the fluid
+    entries b > a (the view's first n entries are the real particles in state order, see
+    :mod:`neighbours`), every boundary entry (real, or a halo whose real particle gets the
+    reaction mirrored by its flip), and, one-sided, the fluid halos (their real particle
+    sees a's image itself). Boundary targets do not loop: their sums are the reactions of
+    the fluid-boundary pairs. Reactions go to per-thread accumulators (race-free; ``threads``
+    = numba.get_num_threads() of the caller), summed at the end.
+
+    Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): particle k weighs m*nw[k], its
+    mass per unit meridian area, in the sums of its partners, and continuity takes the
+    cylindrical divergence (1/r_a) div(r v): v_b is replaced by (x_b/x_a)*v_b (x_a >=
+    cst[RMIN], x_b as seen by a: a halo's reaction uses the image of a) in the continuity
+    sum (not in the viscosity).
 
     Writes ace (3, n) [m/s^2, no gravity], drho (n,) [kg/m^3/s], viscmax (n,) = max |mu_ab|
     [m/s] for the viscous time-step limit and nfluid (n,) = fluid neighbours within 2h.
@@ -92,58 +113,98 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, start, lo, inv, ncx
     h, m, fk, rho0, b = cst[H], cst[MASS], cst[FK], cst[RHO0], cst[B]
     c0, alpha, d2hc, eta2, gz, fourtakas = cst[C0], cst[ALPHA], cst[DELTA2HC], cst[ETA2], \
         cst[GZ], cst[FOURTAKAS]
-    h2x4, invh = 4.0 * h * h, 1.0 / h
+    h2x4, invh, ac0 = 4.0 * h * h, 1.0 / h, 2.0 * alpha * c0 * h
     nc = ncx * ncy * ncz
+    n = pos.shape[1]
     hydro = fourtakas * rho0 * gz / (c0 * c0)  # rho^H_b - rho^H_a = hydro*(z_b - z_a)
     axi, rmin = cst[AXI] != 0.0, cst[RMIN]
-    for i in prange(pos.shape[1]):
+    acc = np.zeros((threads, n, 8))  # threads = numba.get_num_threads() of the caller
+    for i in prange(nb, n):
+        mine = acc[numba.get_thread_id()]
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
         ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
         rhoi = rho[i]
         invri = 1.0 / rhoi
+        pi = tait(rhoi, rho0, b)
+        mi = m * nw[i] if axi else m
         inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
-        pri = tait(rhoi, rho0, b) * invri  # p_a/rho_a
         ix, iy, iz = cell_of(xi, yi, zi, lo, inv, ncx, ncy, ncz)
-        first_block = 1 if i < nb else 0  # boundary targets see the fluid block only
         ax = ay = az = dr = vmax = 0.0
         cnt = 0
         for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
             for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
                 c_lo, c_hi = strip(xi, yi, zi, cy, cz, lo, inv, ncx, ncy, h2x4)
-                for blk in range(first_block, 2):
-                    for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
+                for blk in range(4):  # real boundary, real fluid, boundary halo, fluid halo
+                    j0 = start[blk * nc + c_lo]
+                    if blk == 1:
+                        j0 = max(j0, i + 1)
+                    fluid = (blk & 1) == 1
+                    for j in range(j0, start[blk * nc + c_hi]):
                         dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
                         r2 = dx * dx + dy * dy + dz * dz
                         if r2 >= h2x4 or r2 < 1e-18:
                             continue
-                        f = m * wendland_f(math.sqrt(r2) * invh, fk)  # m*F(r)
-                        if axi:
-                            f *= nw[j]
-                        du, dv, dw = ui - nvel[0, j], vi - nvel[1, j], wi - nvel[2, j]
-                        vr = du * dx + dv * dy + dw * dz
+                        f = wendland_f(math.sqrt(r2) * invh, fk)  # F(r)
+                        mj = m * nw[j] if axi else m
+                        vr = (ui - nvel[0, j]) * dx + (vi - nvel[1, j]) * dy \
+                            + (wi - nvel[2, j]) * dz
                         rhoj = nrho[j]
                         invrj = 1.0 / rhoj
                         inv_r2 = 1.0 / (r2 + eta2)
-                        if axi:  # cylindrical divergence: v_b -> (x_b/x_a) v_b
-                            sb = npos[0, j] * inv_xi
-                            dr += f * ((ui - sb * nvel[0, j]) * dx + (wi - sb * nvel[2, j]) * dz)
-                        else:
-                            dr += f * vr
-                        coef = pri * invrj + npres[j] * invrj * invri  # (p_a + p_b)/(rho_a rho_b)
+                        coef = (pi + npres[j]) * invri * invrj  # (p_a + p_b)/(rho_a rho_b)
+                        mu = 0.0
                         if vr < 0.0:
-                            mu = h * vr * inv_r2
-                            coef -= alpha * c0 * mu * 2.0 / (rhoi + rhoj)
-                            vmax = max(vmax, -mu)
+                            mu = vr * inv_r2  # mu_ab/h
+                            coef -= ac0 * mu / (rhoi + rhoj)
+                            vmax = max(vmax, -h * mu)
                         coef *= f
-                        ax -= coef * dx
-                        ay -= coef * dy
-                        az -= coef * dz
-                        if blk == 1:
+                        ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
+                        if axi:  # cylindrical divergence: v_b -> (x_b/x_a) v_b, and back
+                            sb = npos[0, j] * inv_xi
+                            ci = (ui - sb * nvel[0, j]) * dx + (wi - sb * nvel[2, j]) * dz
+                            xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]
+                            sa = xa / max(pos[0, src[j]], rmin)
+                            ck = (sa * ui - nvel[0, j]) * dx + (sa * wi - nvel[2, j]) * dz
+                        ddiff = 0.0
+                        if fluid:
                             cnt += 1
-                            if first_block == 0:
-                                psi = rhoj - rhoi + hydro * dz  # dz = z_a - z_b
-                                dr -= d2hc * psi * f * r2 * inv_r2 * invrj
+                            psi = rhoj - rhoi + hydro * dz  # dz = z_a - z_b
+                            ddiff = d2hc * psi * f * r2 * inv_r2
+                        ax -= mj * coef * dx
+                        ay -= mj * coef * dy
+                        az -= mj * coef * dz
+                        dr += mj * (f * ci - ddiff * invrj)
+                        if blk == 3:
+                            continue
+                        k = j
+                        fx = fy = fz = mi * coef
+                        if blk == 2:  # a boundary halo: its real particle, mirrored
+                            k = src[j]
+                            fx *= flip[0, j]
+                            fy *= flip[1, j]
+                            fz *= flip[2, j]
+                        mine[k, _AX] += fx * dx
+                        mine[k, _AY] += fy * dy
+                        mine[k, _AZ] += fz * dz
+                        mine[k, _DR] += mi * (f * ck + ddiff * invri)
+                        mine[k, _VM] = max(mine[k, _VM], -h * mu)
+                        mine[k, _CNT] += 1.0
+        mine[i, _AX] += ax
+        mine[i, _AY] += ay
+        mine[i, _AZ] += az
+        mine[i, _DR] += dr
+        mine[i, _VM] = max(mine[i, _VM], vmax)
+        mine[i, _CNT] += cnt
+    for i in prange(n):
+        ax = ay = az = dr = vmax = cnt = 0.0
+        for t in range(acc.shape[0]):
+            ax += acc[t, i, _AX]
+            ay += acc[t, i, _AY]
+            az += acc[t, i, _AZ]
+            dr += acc[t, i, _DR]
+            vmax = max(vmax, acc[t, i, _VM])
+            cnt += acc[t, i, _CNT]
         ace[0, i], ace[1, i], ace[2, i] = ax, ay, az
         drho[i] = dr
         viscmax[i] = vmax
-        nfluid[i] = cnt
+        nfluid[i] = int(cnt)

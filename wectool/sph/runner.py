@@ -135,8 +135,9 @@ class Simulation:
             mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.w, nl.start,
                          *self.grid.args(), cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
-        interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start,
-                 *self.grid.args(), cst, self.ace, self.drho, self.viscmax, self.nfluid)
+        interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
+                 nl.shift, nl.start, *self.grid.args(), cst, numba.get_num_threads(), self.ace,
+                 self.drho, self.viscmax, self.nfluid)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
         self.evaluations += 1
