@@ -82,6 +82,7 @@ def test_bad_scene_gives_one_line_error(tmp_path, capsys, name, text, expected):
 
 
 def _mesh_cases(tmp_path):
+    tmp_path.mkdir(parents=True, exist_ok=True)
     good = wavebot().hull.to_triangles(n_theta=32, max_edge=0.1)
     v, f = good.vertices, good.faces
     cases = {}
@@ -151,3 +152,104 @@ def test_examples_load(example, capsys):
 
     path = Path(__file__).parents[1] / "examples" / f"{example}.toml"
     assert main(["info", str(path)]) == 0
+
+
+# --- command-line arguments and run-time input checks ------------------------------------
+
+WAVES = GOOD.replace("forced_radiation", "moving_body_waves").split("[force]")[0] + \
+    '[pto]\nk_pto = 3527.0\nb_pto = -1754.0\n[waves]\ntype = "regular"\nheight = 0.09\nperiod = 1.54\n[tank]\ndepth = 2.0\n'
+SPH = GOOD.replace('method = "frequency"', 'method = "sph"')
+
+
+def _fake_checkpoint(path, fingerprint="0" * 16):
+    import h5py
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with h5py.File(path, "w") as f:
+        f.attrs.update({"format": "wectool-sph-checkpoint", "t": 0.1})
+        f.create_group("extra").attrs["scene"] = fingerprint
+
+
+def _bad_args(tmp_path):
+    """(name, argv, expected fragment of the last line on stderr); files made here."""
+    from conftest import analytic_hydro
+
+    def scene(name, text):
+        path = tmp_path / f"{name}.toml"
+        path.write_text(text)
+        return str(path)
+
+    good, waves, sph = scene("good", GOOD), scene("waves", WAVES), scene("tiny", SPH)
+    hydro = tmp_path / "hydro.h5"
+    analytic_hydro(wavebot()).save(hydro)  # band 0.05-4 Hz
+    (tmp_path / "garbage.h5").write_text("not hdf5\n")
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "o_done").mkdir()
+    (tmp_path / "o_done" / "good_frequency.h5").write_text("an earlier run")
+    (tmp_path / "o_corrupt").mkdir()
+    (tmp_path / "o_corrupt" / "tiny_sph.checkpoint.h5").write_text("half written")
+    _fake_checkpoint(tmp_path / "o_foreign" / "tiny_sph.checkpoint.h5")
+    _fake_checkpoint(tmp_path / "o_left" / "tiny_sph.checkpoint.h5")
+    h, o = ["--hydro", str(hydro)], ["--out", str(tmp_path / "o")]
+    return [
+        ("no_command", [], "the following arguments are required: COMMAND"),
+        ("unknown_command", ["frobnicate"], "invalid choice: 'frobnicate'"),
+        ("unknown_flag", ["run", good, "--frobnicate"], "unrecognized arguments: --frobnicate"),
+        ("bad_method_flag", ["run", good, "--method", "cfd"], "argument --method: invalid choice: 'cfd'"),
+        ("missing_scene_file", ["run", str(tmp_path / "none.toml")], "none.toml: scene file not found"),
+        ("scene_is_folder", ["info", str(tmp_path)], "scene file not found"),
+        ("nk_not_integer", ["gains", waves, "--nk", "many"], "argument --nk: invalid int value: 'many'"),
+        ("range_one_value", ["gains", waves, "--k-range", "5"], "argument --k-range: expected 2 arguments"),
+        ("gains_one_point", ["gains", waves, "--nk", "1", *h, *o], "--nk: 1; a gain grid needs at least 2 points"),
+        ("gains_negative_points", ["gains", waves, "--nb", "-3", *h, *o], "--nb: -3; a gain grid needs at least 2"),
+        ("gains_range_reversed", ["gains", waves, "--k-range", "5", "1", *h, *o], "--k-range: 5 1; expected finite MIN < MAX"),
+        ("gains_range_nan", ["gains", waves, "--b-range", "0", "nan", *h, *o], "--b-range: 0 nan; expected finite MIN < MAX"),
+        ("hydro_missing", ["run", good, "--hydro", str(tmp_path / "none.h5"), *o], "none.h5: hydro file not found"),
+        ("hydro_not_hdf5", ["run", good, "--hydro", str(tmp_path / "garbage.h5"), *o], "garbage.h5: cannot be read as HDF5"),
+        ("out_is_a_file", ["run", good, "--out", str(tmp_path / "afile")], "--out: "),
+        ("existing_output", ["run", good, *h, "--out", str(tmp_path / "o_done")],
+         "good_frequency.h5: already exists; pass --overwrite to replace it"),
+        ("resume_non_sph", ["run", good, "--resume", *h, *o], "--resume: only SPH runs keep checkpoints"),
+        ("resume_without_checkpoint", ["run", sph, "--resume", *h, *o], "no checkpoint"),
+        ("resume_corrupt_checkpoint", ["run", sph, "--resume", *h, "--out", str(tmp_path / "o_corrupt")], "cannot be read"),
+        ("resume_foreign_checkpoint", ["run", sph, "--resume", *h, "--out", str(tmp_path / "o_foreign")],
+         "was written for another version of the scene"),
+        ("leftover_checkpoint", ["run", sph, *h, "--out", str(tmp_path / "o_left")],
+         "an interrupted run left this file; continue it with --resume, or start over with --overwrite"),
+        ("force_outside_band", ["run", scene("f6", GOOD.replace("frequency = 0.6", "frequency = 6.0")), *h, *o],
+         "leave the hydro data range"),
+        ("cummins_dt_too_coarse", ["run", scene("dt", GOOD + "[run]\nduration = 20.0\ndt = 0.5\n"), "--method", "cummins", *h, *o],
+         "run.dt: 0.5 s gives 3.3 steps per period of the 0.6 Hz forcing"),
+        ("sph_dp_float", ["run", scene("dpf", SPH + "[sph]\ndp = 0.45\n"), *h, *o], "sph.dp: 0.45 m does not resolve the float"),
+        ("sph_dp_wavelength", ["run", scene("dpl", WAVES.replace('"frequency"', '"sph"').replace("period = 1.54", "period = 0.8")
+                                           + "[sph]\ndp = 0.2\n"), *h, *o], "particles per wavelength"),
+        ("sph_allow_large_word", ["run", scene("al", SPH + '[sph]\nallow_large = "yes"\n'), *h, *o], "expected true or false"),
+        ("sph_checkpoint_every", ["run", scene("ce", SPH + "[sph]\ncheckpoint_every = -1.0\n"), *h, *o],
+         "sph.checkpoint_every: -1 is out of range"),
+    ]
+
+
+def test_bad_arguments_give_one_clear_error_and_no_output(tmp_path, capsys):
+    cases = _bad_args(tmp_path)
+    assert len(BAD_SCENES) + len(_mesh_cases(tmp_path / "meshes")) + len(cases) >= 50
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    for name, argv, expected in cases:
+        code, err = _run(capsys, argv)
+        assert code == 2, (name, err)
+        assert err and not any("Traceback" in line for line in err), (name, err)
+        assert expected in err[-1], (name, err)
+        assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before, name  # nothing written
+
+
+def test_overwrite_replaces_and_atomic_outputs(tmp_path, capsys, analytic_wavebot_hydro):
+    scene = tmp_path / "good.toml"
+    scene.write_text(GOOD)
+    hydro = tmp_path / "hydro.h5"
+    analytic_wavebot_hydro.save(hydro)
+    argv = ["run", str(scene), "--hydro", str(hydro), "--out", str(tmp_path / "o")]
+    assert main(argv) == 0
+    first = (tmp_path / "o" / "good_frequency.h5").stat().st_mtime_ns
+    assert main(argv) == 2 and "already exists" in capsys.readouterr().err
+    assert main(argv + ["--overwrite"]) == 0
+    assert (tmp_path / "o" / "good_frequency.h5").stat().st_mtime_ns != first
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["good_frequency.h5", "good_frequency.png"]

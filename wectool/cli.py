@@ -61,12 +61,16 @@ RUNNERS = {
 
 
 def _scene_and_out(args):
+    """The scene and the output folder (--out, else the scene's run.output)."""
     from pathlib import Path
 
     from .scene import load_scene
 
     scene = load_scene(args.scene)
-    return scene, Path(args.out) if args.out else Path(scene.run.output)
+    out = Path(args.out) if args.out else Path(scene.run.output)
+    if out.exists() and not out.is_dir() and not (args.command == "bem" and out.suffix == ".h5"):
+        raise SceneError("--out", f"{out} is a file; give a folder for the outputs")
+    return scene, out
 
 
 def _cmd_run(args) -> int:
@@ -115,6 +119,7 @@ def _cmd_gains(args) -> int:
     from .sweep import scene_gain_study
 
     scene, out = _scene_and_out(args)
+    check_grid(args)
     study = scene_gain_study(scene, scene_hydro(scene, args.hydro), args.nk, args.nb, args.k_range, args.b_range)
     out.mkdir(parents=True, exist_ok=True)
     k, b, p = study.best
@@ -124,6 +129,18 @@ def _cmd_gains(args) -> int:
                  plots.gain_contour(study, out / f"{scene.name}_gains.png", title=f"{scene.name}: PI gain study")):
         print(f"wrote {path}")
     return 0
+
+
+def check_grid(args) -> None:
+    """The gain grid's arguments: at least 2 points per axis, ranges MIN < MAX (finite)."""
+    import math
+
+    for flag, n in (("--nk", args.nk), ("--nb", args.nb)):
+        if n < 2:
+            raise SceneError(flag, f"{n}; a gain grid needs at least 2 points per axis")
+    for flag, r in (("--k-range", args.k_range), ("--b-range", args.b_range)):
+        if r is not None and not (math.isfinite(r[0]) and math.isfinite(r[1]) and r[0] < r[1]):
+            raise SceneError(flag, f"{r[0]:g} {r[1]:g}; expected finite MIN < MAX")
 
 
 def _cmd_bem(args) -> int:

@@ -715,6 +715,30 @@ class Cummins:
         return TimeSeries(t, *out[:, :3].T, f_exc_h[::2], f_ext_h[::2], *out[:, 3:].T, meta=meta)
 
 
+STEPS_PER_PERIOD = 20  # RK4 damps an oscillation by (w dt)^6/144 per step: 7e-6 at 20 steps/period
+
+
+def check_time_step(scene) -> None:
+    """run.dt must resolve the scene's fastest forcing (regular wave, monochromatic or
+    multisine force: its highest frequency; irregular sea: its peak period) with
+    STEPS_PER_PERIOD steps per period."""
+    from .control.pto import MonochromaticForce, MultisineForce
+
+    freqs = []
+    if isinstance(scene.force, MonochromaticForce):
+        freqs.append(("force.frequency", scene.force.frequency))
+    elif isinstance(scene.force, MultisineForce):
+        freqs.append(("force.f_max", scene.force.f_max))
+    if isinstance(scene.waves, RegularWave):
+        freqs.append(("waves.period", 1.0 / scene.waves.period))
+    elif isinstance(scene.waves, IrregularWave):
+        freqs.append(("waves.tp", 1.0 / scene.waves.tp))
+    for name, f in freqs:
+        if scene.run.dt * f * STEPS_PER_PERIOD > 1.0 + 1e-9:
+            raise SceneError("run.dt", f"{scene.run.dt:g} s gives {1.0 / (f * scene.run.dt):.1f} steps per period of "
+                             f"the {f:g} Hz forcing ({name}); allowed dt <= {1.0 / (f * STEPS_PER_PERIOD):.3g} s")
+
+
 def run_scene(scene, out, hydro=None) -> list:
     """Cummins run of a scene (its force and/or waves, its PTO in closed loop, initial heave);
     writes ``<name>_cummins.h5`` and ``.png`` into ``out``."""
@@ -724,10 +748,11 @@ def run_scene(scene, out, hydro=None) -> list:
     from .atomicio import atomic_path
     from .model import scene_hydro
 
+    r = scene.run
+    check_time_step(scene)
     hydro = hydro if hydro is not None else scene_hydro(scene)
     solver = Cummins(scene.device, hydro, pto=scene.pto)
     forcing = [f for f in (scene.force, scene.waves) if f is not None]
-    r = scene.run
     ts = solver.run(r.duration, r.dt, forcing, z0=r.initial_heave, ramp_time=r.ramp_time)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

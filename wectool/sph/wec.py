@@ -57,10 +57,10 @@ PRESETS = {
 }
 KEYS = ("preset", "dp", "duration", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
         "checkpoint_every", "checkpoint_wall", "allow_large")
-# Memory of a run: the process (Python, numpy, numba and the compiled kernels, 190 MB RSS
-# measured) plus, per particle, 750 B marginal RSS measured on the radiation tank between
-# dp = 0.1 and 0.06 m (27k and 112k particles; `python benchmarks/sph_memory.py`), rounded
-# up to 1 kB for the copy a checkpoint restore reads.
+# Memory of a run: the process (Python, numpy, numba and the loaded kernels: 175 MB peak
+# RSS) plus 754 B per particle, the slope of peak RSS between the radiation tank at dp =
+# 0.1 and 0.06 m (27k and 112k particles; `python benchmarks/sph_memory.py`; 874 B between
+# 0.15 and 0.1 m with --quick), rounded up for the copy a checkpoint restore reads.
 BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1000.0
 
 
@@ -129,18 +129,22 @@ def check_resolution(scene, dp: float) -> None:
                          f"draft {hull.draft:g} m); allowed dp <= {min(hull.max_radius / 2, hull.draft):.3g} m")
     if scene.waves is None:
         return
-    from ..waves import wavenumber
-
-    w = scene.waves
-    period = getattr(w, "period", None) or w.tp
-    length = 2 * math.pi / float(wavenumber(2 * math.pi / period, w.depth, w.g))
+    length = _wavelength(scene.waves)
     if length < 10 * dp:
         raise SceneError("sph.dp", f"{dp:g} m leaves {length / dp:.1f} particles per wavelength "
                          f"({length:.3g} m); allowed dp <= {length / 10:.3g} m")
-    height = getattr(w, "height", None) or w.hs
+    height = getattr(scene.waves, "height", None) or scene.waves.hs
     if height < 2 * dp:
         print(f"{scene.name}: warning: the wave height {height:g} m spans {height / dp:.2g} particles "
               f"(dp = {dp:g} m); SPH damps such a wave, refine dp to <= {height / 2:.3g} m for its height")
+
+
+def _wavelength(wave) -> float:
+    """Wavelength [m] of a regular wave, or at the peak period of a sea state."""
+    from ..waves import wavenumber
+
+    period = getattr(wave, "period", None) or wave.tp
+    return 2 * math.pi / float(wavenumber(2 * math.pi / period, wave.depth, wave.g))
 
 
 def available_memory() -> float | None:
@@ -166,15 +170,37 @@ def memory_needed(particles: int) -> float:
     return BASE_MEMORY + BYTES_PER_PARTICLE * particles
 
 
-def check_memory(scene, opts: SphOptions, tank, force: bool = False) -> None:
+def estimated_particles(scene, opts: SphOptions) -> int:
+    """Particles of the scene's tank at ``opts.dp`` without generating them: the tank built
+    at the coarsest dp the float and the waves allow (:func:`check_resolution`), its fluid
+    scaled by r^dim and its boundary (a fixed number of layers on the walls and the hull)
+    by r^(dim - 1), r = dp_coarse/dp (measured: the radiation tank 2-7 % low at dp = 0.06-0.15
+    m, the wave tank within 1 % at 0.1-0.15 m)."""
+    from dataclasses import replace
+
+    hull = scene.device.hull
+    coarse = min(hull.max_radius / 2, hull.draft)
+    if scene.waves is not None:
+        coarse = min(coarse, _wavelength(scene.waves) / 10)
+    coarse = max(opts.dp, min(coarse, 0.125 * (1.5 if math.isinf(scene.depth) else scene.depth)))
+    try:
+        tank = build_tank(scene, replace(opts, dp=coarse))
+    except SceneError:  # no valid tank that coarse: count the real one
+        tank = build_tank(scene, opts)
+        coarse = opts.dp
+    nf, nb = tank.particles
+    r, dim = coarse / opts.dp, opts.settings(1.0).dim
+    return int(round(nf * r**dim + nb * r ** (dim - 1)))
+
+
+def check_memory(scene, opts: SphOptions, particles: int, force: bool = False) -> None:
     """Print the particles and the memory the run needs; refuse it (SceneError) when that
     exceeds the available memory, unless sph.allow_large or ``force``."""
-    nf, nb = tank.particles
-    need, avail = memory_needed(nf + nb), available_memory()
-    print(f"{scene.name}: {nf + nb} particles ({nf} fluid + {nb} boundary), about {need / 1e9:.3g} GB of memory"
+    need, avail = memory_needed(particles), available_memory()
+    print(f"{scene.name}: about {particles} particles at dp = {opts.dp:g} m, about {need / 1e9:.3g} GB of memory"
           + ("" if avail is None else f" ({avail / 1e9:.3g} GB available)"), flush=True)
     if avail is not None and need > avail and not (opts.allow_large or force):
-        raise SceneError("sph.dp", f"{opts.dp:g} m gives {nf + nb} particles needing about {need / 1e9:.3g} GB, "
+        raise SceneError("sph.dp", f"{opts.dp:g} m gives about {particles} particles needing about {need / 1e9:.3g} GB, "
                          f"more than the {avail / 1e9:.3g} GB available; coarsen dp (memory ~ 1/dp^3) or run "
                          "anyway with sph.allow_large = true or --force")
 
@@ -388,10 +414,10 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
     if saved is not None and saved["extra"].get("scene") != fingerprint(scene):
         raise SceneError("--resume", f"{paths['checkpoint']} was written for another version of the scene "
                          "(only durations, threads and checkpoint settings may change); start over with --overwrite")
+    check_memory(scene, opts, estimated_particles(scene, opts), force)
     out.mkdir(parents=True, exist_ok=True)
     remove_stale(paths["checkpoint"])
     tank = build_tank(scene, opts)
-    check_memory(scene, opts, tank, force)
     sim = tank.simulation()
     print(f"{scene.name}: {tank.description}; c0 = {sim.c0:.3g} m/s")
     t_start = 0.0 if saved is None else float(saved["t"])

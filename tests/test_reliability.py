@@ -1,0 +1,187 @@
+"""Reliability: every instability kind triggered on purpose and reported as such, the
+resource guard before an SPH run, dp against the float and the waves, atomic outputs."""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+import pytest
+
+from wectool import sph
+from wectool.atomicio import atomic_path, remove_stale
+from wectool.control.pto import PTO
+from wectool.errors import InstabilityError, SceneError
+from wectool.scene import scene_from_dict
+from wectool.sph import wec
+from wectool.sph.stability import check_step
+from wectool.timedomain import Cummins
+
+from sph_cases import tank_case
+
+
+def _still_tank():
+    case, s = tank_case(2, 0.05, 0.4, 0.2)
+    sim = sph.Simulation(case, s)
+    sim.step()
+    return sim
+
+
+@pytest.mark.parametrize("kind, spoil, words", [
+    ("nan", lambda p, c0: p.vel.__setitem__((0, p.nb + 3), np.nan), "non-finite"),
+    ("nan", lambda p, c0: p.rho.__setitem__(p.nb, np.inf), "non-finite"),
+    ("density", lambda p, c0: p.rho.__setitem__(p.nb + 5, 1.3 * 1000.0), "outside [800, 1200]"),
+    ("density", lambda p, c0: p.rho.__setitem__(p.nb + 5, 0.7 * 1000.0), "outside [800, 1200]"),
+    ("velocity", lambda p, c0: p.vel.__setitem__((2, p.nb + 7), 1.5 * c0), "above the sound speed"),
+])
+def test_spoiled_state_is_reported_by_kind(kind, spoil, words):
+    sim = _still_tank()
+    check_step(sim)  # the state after a good step passes
+    spoil(sim.particles, sim.c0)
+    with pytest.raises(InstabilityError) as e:
+        check_step(sim)
+    assert e.value.cause == kind and words in str(e.value)
+    assert e.value.advice and "dt" in e.value.advice  # the likely fix comes with it
+
+
+def test_nan_during_a_run_stops_it_at_that_step():
+    """A hook that poisons one particle at t >= 0.01 s: the run stops in that step."""
+    def poison(sim, t, dt):
+        if sim.t >= 0.01:
+            sim.particles.vel[2, -1] = np.nan
+
+    case, s = tank_case(2, 0.05, 0.4, 0.2)
+    sim = sph.Simulation(case, s, hooks=[poison])
+    with pytest.raises(InstabilityError, match="non-finite") as e:
+        sim.run(1.0, progress=False)
+    assert e.value.cause == "nan" and 0.01 <= sim.t < 0.01 + 2 * sim.dt
+
+
+class _Poisoned(PTO):
+    """A prescribed force that turns NaN at t = 2 s."""
+
+    def force(self, t, z=0.0, v=0.0):
+        t = np.asarray(t, float)
+        return np.where(t < 2.0, 100.0 * np.sin(t), np.nan)
+
+
+def test_cummins_nan_forcing_is_reported(wavebot_device, analytic_wavebot_hydro):
+    solver = Cummins(wavebot_device, analytic_wavebot_hydro)
+    with pytest.raises(InstabilityError) as e:
+        solver.run(5.0, 0.01, _Poisoned())
+    assert e.value.cause == "nan" and "forcing is not finite from t = 2.000 s" in str(e.value)
+
+
+def test_cummins_divergent_open_loop_is_reported(wavebot_device, analytic_wavebot_hydro):
+    """A free float pushed by 1e9 N leaves any sensible range (|z| > z_limit)."""
+    from wectool.control.pto import MonochromaticForce
+
+    solver = Cummins(wavebot_device, analytic_wavebot_hydro, z_limit=10.0)
+    with pytest.raises(InstabilityError) as e:
+        solver.run(20.0, 0.01, MonochromaticForce(1e9, 0.5))
+    assert e.value.cause == "divergent response" and "exceeded 10 m" in str(e.value)
+
+
+# --- SPH resource guard and resolution ----------------------------------------------------
+
+
+def _scene(sph=None, waves=None, **run):
+    raw = {"scene": {"name": "g", "test": "forced_radiation", "method": "sph"}, "device": {"preset": "wavebot"},
+           "force": {"signal": "monochromatic", "amplitude": 800.0, "frequency": 0.6},
+           "tank": {"depth": 1.5}, "run": {"duration": 1.0, **run}, "sph": sph or {}}
+    if waves is not None:
+        raw["scene"]["test"] = "fixed_body_waves"
+        del raw["force"]
+        raw["waves"], raw["tank"] = waves, {"depth": 2.0}
+    return scene_from_dict(raw)
+
+
+def test_available_memory_reads_the_system():
+    avail = wec.available_memory()
+    assert avail is None or 1e7 < avail < 1e15
+
+
+def test_particle_estimate_from_a_coarse_tank():
+    scene = _scene({"dp": 0.15})
+    opts = wec.options(scene)
+    real = sum(wec.build_tank(scene, opts).particles)
+    assert wec.estimated_particles(scene, opts) == pytest.approx(real, rel=0.1)
+
+
+def test_run_that_does_not_fit_is_refused_before_it_starts(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(wec, "available_memory", lambda: 50e6)
+    scene = _scene({"dp": 0.3, "duration": 0.05, "threads": 1})
+    with pytest.raises(SceneError, match=r"more than the 0.05 GB available.*sph.allow_large = true or --force") as e:
+        wec.run_scene(scene, tmp_path / "o", progress=False)
+    assert e.value.field == "sph.dp" and not (tmp_path / "o").exists()
+    assert "GB of memory (0.05 GB available)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("how", ["scene", "force"])
+def test_memory_guard_can_be_overridden(tmp_path, monkeypatch, how, analytic_wavebot_hydro):
+    monkeypatch.setattr(wec, "available_memory", lambda: 50e6)
+    table = {"dp": 0.3, "duration": 0.03, "threads": 1, "every": 0.01}
+    if how == "scene":
+        table["allow_large"] = True
+    before = numba.get_num_threads()
+    try:
+        h5, png = wec.run_scene(_scene(table), tmp_path, analytic_wavebot_hydro, progress=False,
+                                force=how == "force")
+    finally:
+        numba.set_num_threads(before)
+    assert h5.is_file() and png.is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["g_sph.h5", "g_sph.png"]
+
+
+@pytest.mark.parametrize("table, waves, words", [
+    ({"dp": 0.45}, None, "does not resolve the float (radius 0.88 m, draft 0.53 m); allowed dp <= 0.44 m"),
+    ({"dp": 0.2}, {"type": "regular", "height": 0.05, "period": 0.8}, "particles per wavelength"),
+    ({"allow_large": "yes"}, None, "sph.allow_large: 'yes'; expected true or false"),
+    ({"checkpoint_every": -1.0}, None, "sph.checkpoint_every: -1 is out of range"),
+    ({"checkpoint_wall": 0}, None, "sph.checkpoint_wall: 0 is out of range"),
+])
+def test_sph_table_and_resolution_errors(table, waves, words):
+    with pytest.raises(SceneError) as e:
+        wec.options(_scene(table, waves))
+    assert words in str(e.value)
+
+
+def test_coarse_wave_height_warns(capsys):
+    wec.options(_scene({"dp": 0.1}, {"type": "regular", "height": 0.09, "period": 1.54}))
+    assert "spans 0.9 particles" in capsys.readouterr().out
+
+
+# --- atomic files -------------------------------------------------------------------------
+
+
+def test_failed_writer_leaves_no_file_and_old_one_intact(tmp_path):
+    path = tmp_path / "r.png"
+    path.write_text("old")
+    with pytest.raises(RuntimeError):
+        with atomic_path(path) as tmp:
+            tmp.write_text("half")
+            raise RuntimeError("killed")
+    assert path.read_text() == "old" and sorted(p.name for p in tmp_path.iterdir()) == ["r.png"]
+    with atomic_path(path) as tmp:
+        tmp.write_text("new")
+    assert path.read_text() == "new"
+
+
+def test_temporaries_of_dead_writers_are_removed(tmp_path):
+    path = tmp_path / "c.h5"
+    dead = tmp_path / ".c.999999999.tmp.h5"  # no such process
+    alive = tmp_path / f".c.{__import__('os').getpid()}.tmp.h5"
+    dead.write_text("x")
+    alive.write_text("x")
+    remove_stale(path)
+    assert not dead.exists() and alive.exists()
+
+
+def test_cummins_time_step_must_resolve_the_forcing(tmp_path):
+    from wectool.timedomain import check_time_step
+
+    check_time_step(_scene(dt=0.05))  # 33 steps per period of 0.6 Hz
+    with pytest.raises(SceneError, match=r"run.dt: 0.1 s gives 16.7 steps per period of the 0.6 Hz forcing") as e:
+        check_time_step(_scene(dt=0.1))
+    assert math.isclose(float(str(e.value).split("dt <= ")[1].split()[0]), 1 / 12, rel_tol=1e-2)
