@@ -2,7 +2,8 @@
 
     1. BEM coefficients of the scene's device (radiation-tank and wave-tank depths)
     2. intrinsic impedance and resonance
-    3. a quick SPH forced-radiation run (Case130 by default) and its impedance
+    3. a quick SPH forced-radiation run (Case130 by default; through the SPH run cache,
+       so a rerun with the same scene, settings and code reuses it) and its impedance
     4. the viscous correction: Re(Zi_SPH - Zi_BEM) fitted as friction (+ drag if several
        amplitudes are given)
     5. the corrected model's PI gain study for the scene's wave (Case149)
@@ -111,11 +112,9 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
     """Run the design study of the scene file ``path``; returns the report path. An existing
     sweep file of other settings in ``out`` is replaced only with ``overwrite``."""
     from . import plots
-    from .cache import cached_bem
-    from .control.sysid import impedance_lsq
-    from .correction import describing_factor, fit_correction
+    from .cache import cached_bem, cached_sph
+    from .correction import correction_from_runs, describing_factor
     from .design import SweepSettings, design_sweep, grid_points
-    from .metrics import harmonic_fit
     from .model import FrequencyModel
     from .scene import load_scene
     from .sweep import gain_study_regular
@@ -153,15 +152,19 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
     correction, sph_point, sph_series = None, None, None
     log.step(f"SPH radiation run {rad_scene.name} (dp = {opts.sph_dp:g} m, {opts.sph_duration:g} s)")
     if sph:
-        from .sph.wec import read_series, run_scene
+        from .sph.wec import read_series
 
-        h5 = run_scene(rad_scene, out / "sph", hydro_rad, progress=False)[0]
+        h5, reused = cached_sph(rad_scene, hydro_rad, progress=False)  # an identical earlier run is reused
+        if reused:
+            log.say(f"reused the cached SPH run {h5}")
         sph_series = read_series(h5)
-        t, v = sph_series["time"], sph_series["heave_velocity"]
-        keep = t >= t[-1] - 2.0 / f_rad * math.floor(0.5 * (t[-1] - t[0]) * f_rad)  # last half, whole periods
-        force = rad_scene.force.force(t)
-        z_sph = impedance_lsq(t[keep], force[keep], v[keep], f_rad)
-        v_amp = abs(harmonic_fit(t[keep], v[keep], f_rad))
+        record = {"time": sph_series["time"], "force": sph_series["pto_force"], "velocity": sph_series["heave_velocity"],
+                  "signal": rad_scene.force, "label": str(h5), "dp": opts.sph_dp}
+        correction = correction_from_runs([record], model_rad.impedance, dev.hydrostatics().waterplane_area,
+                                          rho=dev.rho, provenance={"scene": rad_scene.name})
+        run = correction.provenance["runs"][0]
+        z_sph = complex(run["zi_re"][0], run["zi_im"][0])
+        v_amp = run["v_factor"] / describing_factor(1.0)
         sph_point = (f_rad, z_sph)
         log.say(f"SPH: {int(sph_series['attrs'].get('particles', 0))} particles, "
                 f"{float(sph_series['attrs'].get('wall_s', math.nan)):.0f} s wall; Zi({f_rad:g} Hz) = {z_sph:.1f} N s/m "
@@ -169,9 +172,6 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
 
         log.step("viscous correction")
         delta = z_sph.real - z_bem_rad.real
-        correction = fit_correction([2 * math.pi * f_rad], [delta], [describing_factor(v_amp)],
-                                    area=dev.hydrostatics().waterplane_area, rho=dev.rho,
-                                    provenance={"runs": [str(h5)], "dp": opts.sph_dp, "scene": rad_scene.name})
         corr_path = correction.save(out / "correction.h5")
         log.say(f"Re(Zi_SPH - Zi_BEM) = {delta:.1f} N s/m at {f_rad:g} Hz -> b_f = {correction.b_f(0.0):.1f} N s/m, "
                 f"Cd = {correction.cd:.3g} ({correction.notes or 'fitted'}); written {corr_path.name}")
