@@ -48,29 +48,35 @@ def test_single_amplitude_gives_linear_friction_only():
     assert corr.force(0.5, omega_ref=3.0) < 0 and corr.force(-0.5, omega_ref=3.0) > 0
 
 
-def test_runs_at_several_amplitudes_recover_the_cummins_drag(tmp_path, wavebot_device, analytic_wavebot_hydro):
+@pytest.mark.parametrize("bf_coeffs", [[80.0], [25.0, 10.0]], ids=["constant b_f", "b_f linear in omega"])
+def test_runs_at_several_amplitudes_recover_the_cummins_drag(tmp_path, wavebot_device, analytic_wavebot_hydro,
+                                                             bf_coeffs):
     """Independent reference: Cummins runs with a known true quadratic force -0.5 rho Cd A |v| v
-    and friction b_f (time domain, no describing function inside) at 3 amplitudes x 3
-    frequencies; the describing-function fit over amplitudes returns the Cd and b_f put in."""
+    and friction b_f (time domain, no describing function inside; a frequency-dependent b_f
+    taken at each run's frequency) at 3 amplitudes x 3 frequencies; the describing-function
+    fit over amplitudes returns the Cd and b_f(omega) put in."""
     from wectool.control import MonochromaticForce
     from wectool.correction import correction_from_runs
     from wectool.model import Correction, FrequencyModel
     from wectool.timedomain import Cummins
 
-    cd, bf = 1.2, 80.0
+    cd = 1.2
     area = wavebot_device.hydrostatics().waterplane_area
-    solver = Cummins(wavebot_device, analytic_wavebot_hydro, correction=Correction(bf, cd, area))
     runs = []
     for f in (0.5, 0.6, 0.75):
+        bf = float(np.polyval(bf_coeffs, 2 * np.pi * f))
+        solver = Cummins(wavebot_device, analytic_wavebot_hydro, correction=Correction(bf, cd, area))
         for amp in (150.0, 500.0, 1500.0):
             sig = MonochromaticForce(amp, f, ramp_time=4.0)
             ts = solver.run(40.0, 0.01, [sig])
             runs.append({"time": ts.t, "force": ts.f_ext, "velocity": ts.v, "signal": sig,
                          "label": f"cummins {amp:g} N {f:g} Hz", "dp": None})
     bem = FrequencyModel(wavebot_device, analytic_wavebot_hydro)
-    corr = correction_from_runs(runs, bem.impedance, area, rho=wavebot_device.rho, provenance={"source": "test"})
+    corr = correction_from_runs(runs, bem.impedance, area, rho=wavebot_device.rho, degree=len(bf_coeffs) - 1,
+                                provenance={"source": "test"})
     assert corr.cd == pytest.approx(cd, rel=0.03)
-    assert corr.b_f(3.0) == pytest.approx(bf, rel=0.05)
+    for w in 2 * np.pi * np.array([0.5, 0.75]):
+        assert corr.b_f(w) == pytest.approx(np.polyval(bf_coeffs, w), rel=0.05)
     assert corr.notes == "" and len(corr.provenance["runs"]) == 9
     # the residuals are small against the drag part of the damping
     drag_part = corr.observations["v_factor"] * 0.5 * wavebot_device.rho * cd * area
