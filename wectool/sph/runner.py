@@ -90,7 +90,7 @@ class Simulation:
         if isinstance(self.integrator, Symplectic):
             self.integrator.predict(p, self.ace, self.drho, dt, rho0)
             self._run_hooks(self.t + 0.5 * dt, 0.5 * dt)
-            self._evaluate()
+            self._evaluate(corrector=True)
             self.integrator.correct(p, self.ace, self.drho, dt, rho0)
         else:
             self.integrator.step(p, self.ace, self.drho, dt, rho0)
@@ -126,12 +126,14 @@ class Simulation:
         self.neighbours = build(p, self.grid, self.settings.h, start, self.periodic,
                                 self.symmetry, self.r_min)
 
-    def _evaluate(self) -> None:
-        """Forces at the current state: view refresh, boundary update, interactions."""
+    def _evaluate(self, corrector: bool = False) -> None:
+        """Forces at the current state: view refresh, boundary update, interactions. The
+        symplectic corrector's evaluation (``corrector``) keeps the predictor's mDBC boundary
+        densities (advanced by their continuity rate) unless ``settings.mdbc_corrector``."""
         p, nl, cst = self.particles, self.neighbours, self.cst
         nl.refresh(p)
         refresh_density(nl, p.rho, cst)
-        if self.settings.boundary == "mdbc":
+        if self.settings.boundary == "mdbc" and (self.settings.mdbc_corrector or not corrector):
             mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.w, nl.start,
                          *self.grid.args(), cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)

@@ -35,6 +35,8 @@ class Settings:
     delta: float = 0.1  # delta-SPH density diffusion (0 switches it off)
     diffusion: str = "fourtakas"  # "fourtakas" (hydrostatic part removed) or "molteni"
     boundary: str = "mdbc"  # "mdbc" or "dbc"
+    mdbc_corrector: bool = False  # also redo mDBC in the symplectic corrector (DualSPHysics'
+    # MdbcCorrector, off by default there too: the predictor's extrapolation serves both)
     integrator: str = "symplectic"  # "symplectic" (2 evaluations/step) or "verlet" (1)
     cfl: float = 0.2
     dt: float | None = None  # fixed time step [s]; None = variable from the CFL conditions
