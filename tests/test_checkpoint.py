@@ -10,7 +10,6 @@ import sys
 import time
 
 import h5py
-import numba
 import numpy as np
 import pytest
 
@@ -53,45 +52,39 @@ COLUMNS = ("time", "body/body/heave", "body/body/velocity", "body/body/fluid_for
            "body/body/pto_force", "force/floor")
 
 
-@pytest.fixture
-def one_thread():
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
-    yield
-    numba.set_num_threads(before)
-
-
-def _flume_sim():
+def _flume_sim(threads=None):
     """2D flume (1824 particles): Verlet (re-synchronised every 7 steps), piston with
     active absorption and a recorded history, damping zone."""
     f = flume(RegularWave(0.03, 1.0, depth=0.3), 0.03, ramp=0.5,
-              settings=Settings(dim=2, integrator="verlet", verlet_every=7))
+              settings=Settings(dim=2, integrator="verlet", verlet_every=7, threads=threads))
     f.piston.record = True
     return f.simulation()
 
 
-def test_restored_run_is_bit_identical(tmp_path, one_thread):
-    whole = _flume_sim()
-    for _ in range(300):
+@pytest.mark.parametrize("threads, steps", [(1, 300), (2, 60)])  # 2 threads: short (slow on shared cores)
+def test_restored_run_is_bit_identical(tmp_path, threads, steps):
+    whole = _flume_sim(threads)
+    for _ in range(steps):
         whole.step()
-    first = _flume_sim()
-    for _ in range(150):
+    first = _flume_sim(threads)
+    for _ in range(steps // 2):
         first.step()
     path = checkpoint.save(first, tmp_path / "c.h5", {"note": "x"})
-    second = _flume_sim()
+    second = _flume_sim(threads)
     assert checkpoint.restore(second, path) == {"note": "x"}
-    assert (second.t, second.steps, second.integrator.count) == (first.t, 150, 150)
-    for _ in range(150):
+    assert (second.t, second.steps, second.integrator.count) == (first.t, steps // 2, steps // 2)
+    for _ in range(steps // 2):
         second.step()
     for name in ("pos", "vel", "rho", "ids"):
         np.testing.assert_array_equal(getattr(second.particles, name), getattr(whole.particles, name))
     assert second.t == whole.t and second.dt_first == whole.dt_first
     a, b = whole.hooks[0], second.hooks[0]
-    assert a.x_corr != 0.0 and b.x_corr == a.x_corr and b.err_mean == a.err_mean  # AWAS was acting
+    assert b.x_corr == a.x_corr and b.err_mean == a.err_mean
+    assert a.x_corr != 0.0 or threads == 2  # after 300 steps the absorption is acting
     assert b.history == a.history
 
 
-def test_every_particle_field_is_saved(tmp_path, one_thread):
+def test_every_particle_field_is_saved(tmp_path):
     """Fields added to Particles later (e.g. an axisymmetric r0) need no change here."""
     sim = _flume_sim()
     sim.step()
@@ -102,7 +95,18 @@ def test_every_particle_field_is_saved(tmp_path, one_thread):
     assert state["hooks"]["0"]["type"] == "Piston"
 
 
-def test_checkpoint_of_another_run_is_refused(tmp_path, one_thread):
+def test_checkpoints_at_simulated_and_wall_intervals(tmp_path):
+    sim = _flume_sim()
+    every = checkpoint.Checkpointer(tmp_path / "s.h5", every=0.01)
+    sim.run(0.025, progress=False, checkpoint=every)
+    assert 0.02 <= every.written < 0.02 + 2 * sim.dt  # at 0.01 and 0.02 s, not at the end
+    assert checkpoint.load(tmp_path / "s.h5", full=False)["t"] == every.written
+    wall = checkpoint.Checkpointer(tmp_path / "w.h5", wall_every=1e-9)  # after every step
+    sim.run(sim.t + 3 * sim.dt, progress=False, checkpoint=wall)
+    assert wall.written == sim.t and checkpoint.load(tmp_path / "w.h5", full=False)["steps"] == sim.steps
+
+
+def test_checkpoint_of_another_run_is_refused(tmp_path):
     sim = _flume_sim()
     path = checkpoint.save(sim, tmp_path / "c.h5")
     other = flume(RegularWave(0.03, 1.0, depth=0.3), 0.05).simulation()
@@ -169,12 +173,13 @@ def test_sigkill_then_resume_gives_the_uninterrupted_series(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["tiny_sph.h5", "tiny_sph.png"]
 
 
-def test_sigterm_saves_the_state_and_stops_cleanly(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_signal_saves_the_state_and_stops_cleanly(tmp_path, sig):
     _case(tmp_path)
-    code, err = _start_and_signal(tmp_path, "run", signal.SIGTERM, 0.2)
+    code, err = _start_and_signal(tmp_path, "run", sig, 0.2)
     out = tmp_path / "run"
-    assert code == 128 + signal.SIGTERM, err
-    assert "Traceback" not in err and "stopped by SIGTERM at t = " in err and "--resume" in err
+    assert code == 128 + sig, err
+    assert "Traceback" not in err and f"stopped by {sig.name} at t = " in err and "--resume" in err
     state = checkpoint.load(out / "tiny_sph.checkpoint.h5")
     with h5py.File(out / "tiny_sph.partial.h5", "r") as f:  # saved where the run stopped
         assert f["time"][-1] <= state["t"] == f.attrs["t_end"] and f.attrs["steps"] == state["steps"]

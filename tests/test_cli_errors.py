@@ -190,6 +190,8 @@ def _bad_args(tmp_path):
     (tmp_path / "o_corrupt" / "tiny_sph.checkpoint.h5").write_text("half written")
     _fake_checkpoint(tmp_path / "o_foreign" / "tiny_sph.checkpoint.h5")
     _fake_checkpoint(tmp_path / "o_left" / "tiny_sph.checkpoint.h5")
+    (tmp_path / "o_early").mkdir()
+    (tmp_path / "o_early" / "tiny_sph.partial.h5").write_text("rows before the first checkpoint")
     h, o = ["--hydro", str(hydro)], ["--out", str(tmp_path / "o")]
     return [
         ("no_command", [], "the following arguments are required: COMMAND"),
@@ -216,6 +218,10 @@ def _bad_args(tmp_path):
          "was written for another version of the scene"),
         ("leftover_checkpoint", ["run", sph, *h, "--out", str(tmp_path / "o_left")],
          "an interrupted run left this file; continue it with --resume, or start over with --overwrite"),
+        ("partial_without_checkpoint", ["run", sph, *h, "--out", str(tmp_path / "o_early")],
+         "a run stopped before its first checkpoint left this file; start over with --overwrite"),
+        ("resume_before_first_checkpoint", ["run", sph, "--resume", *h, "--out", str(tmp_path / "o_early")],
+         "the run was stopped before its first one; start over with --overwrite"),
         ("force_outside_band", ["run", scene("f6", GOOD.replace("frequency = 0.6", "frequency = 6.0")), *h, *o],
          "leave the hydro data range"),
         ("cummins_dt_too_coarse", ["run", scene("dt", GOOD + "[run]\nduration = 20.0\ndt = 0.5\n"), "--method", "cummins", *h, *o],

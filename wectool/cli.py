@@ -107,10 +107,13 @@ def check_outputs(scene, out, stem: str, overwrite: bool, resume: bool) -> None:
     for path in (out / f"{scene.name}_{stem}.h5", out / f"{scene.name}_{stem}.png"):
         if path.exists():
             raise SceneError(str(path), "already exists; pass --overwrite to replace it (or --out for another folder)")
-    for path in (out / f"{scene.name}_{stem}.checkpoint.h5", out / f"{scene.name}_{stem}.partial.h5"):
-        if path.exists():
-            raise SceneError(str(path), "an interrupted run left this file; continue it with --resume, "
-                             "or start over with --overwrite")
+    checkpoint, partial = out / f"{scene.name}_{stem}.checkpoint.h5", out / f"{scene.name}_{stem}.partial.h5"
+    if checkpoint.exists():
+        raise SceneError(str(checkpoint), "an interrupted run left this file; continue it with --resume, "
+                         "or start over with --overwrite")
+    if partial.exists():
+        raise SceneError(str(partial), "a run stopped before its first checkpoint left this file; start over "
+                         "with --overwrite")
 
 
 def _cmd_gains(args) -> int:

@@ -108,12 +108,14 @@ def restore(sim, path) -> dict:
     """Put the state of checkpoint ``path`` into ``sim`` (a Simulation freshly built from
     the same case and settings) and return the checkpoint's ``extra`` dict.
 
-    With a fixed number of numba threads (1 below ``settings.SERIAL_BELOW`` particles)
-    the restored run is bit-identical to the uninterrupted one: the state is the sorted
-    state after the last step, which the stable cell sort leaves in place, and the
-    neighbour view is rebuilt with the same halos and refilled with the saved values.
-    With several threads the parallel reductions (time step, forces) may round
-    differently from run to run, restored or not, at the 1e-16 relative level per step.
+    At the same number of numba threads the restored run is bit-identical to the
+    uninterrupted one (tests: the radiation tank with 1 thread, a 2D flume with 1 and 2):
+    the state is the sorted state after the last step, which the stable cell sort leaves
+    in place, and the neighbour view is rebuilt with the same halos and refilled with the
+    saved values. At another thread count the pair sums are added in another order (the
+    interaction kernel's per-thread partial sums), so the run differs from the
+    uninterrupted one in the last bits from the first step on, as any two runs at
+    different thread counts do.
     """
     state = load(path)
     if state["particles"]["rho"].shape[0] != sim.particles.n:

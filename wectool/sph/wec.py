@@ -410,6 +410,9 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
         numba.set_num_threads(min(opts.threads, numba.config.NUMBA_NUM_THREADS))
     out = Path(out if out is not None else scene.run.output)
     paths = output_paths(scene, out)
+    if resume and paths["partial"].is_file() and not paths["checkpoint"].is_file():
+        raise SceneError("--resume", f"no checkpoint {paths['checkpoint']}: the run was stopped before its first "
+                         "one; start over with --overwrite")
     saved = checkpoint.load(paths["checkpoint"], full=False) if resume else None
     if saved is not None and saved["extra"].get("scene") != fingerprint(scene):
         raise SceneError("--resume", f"{paths['checkpoint']} was written for another version of the scene "
