@@ -10,10 +10,47 @@ second step on). Peak memory per particle = peak of the Python/numpy heap (trace
 while the case is built and run, divided by the particles. The machine may be shared:
 ``Mpe/s`` is wall-clock throughput, ``cpu Mpe/s`` is particle-evaluations per
 (process CPU seconds / threads), what the run would reach with the cores to itself;
-the load average is printed so the two can be judged.
+the load average is printed so the two can be judged; ``--threads 1`` gives the cost per
+evaluation of one core, the fair comparison on a busy machine.
 
     python benchmarks/sph.py            # 100k, 300k, 1M; DBC and mDBC; h/dp = 1.73 and WEC
     python benchmarks/sph.py --quick    # under a minute
+    python benchmarks/sph.py --quick --threads 1
+
+Measured (3D dam break, h/dp = 1.73, symplectic, 297,541 particles of which 42 % fluid;
+2-core Xeon at 2.6 GHz shared with other jobs at load average 5-6, so wall figures are
+pessimistic; CPU-normalised = particle-evaluations per process CPU second per thread):
+
+    kernel                             1 thread, CPU-normalised   2 threads, wall (load 6)
+    gather (each pair twice), DBC      0.67 M/s                    0.33 M/s (last session)
+    pair-symmetric, DBC                1.06 M/s                    0.57 M/s
+    pair-symmetric, mDBC               0.95 M/s (1.12x DBC)        0.45 M/s
+
+What limits the speed. A fluid particle has ~164 fluid neighbours within 2h (4/3 pi
+(2h/dp)^3 = 174 for a full sphere). The pair-symmetric loop evaluates each fluid-fluid pair
+once (~82 per particle) plus its boundary pairs, ~90 pair evaluations per fluid particle
+(11.3 M per evaluation at 300k),
+and visits ``sph_3d_candidates_per_neighbour`` = 2.52 candidates per neighbour found (cells
+of size h, x-strips trimmed to the sphere's chord at the strip's nearest y-z distance; the
+sphere/cube ratio of an untrimmed 5^3-cell block would be 3.7). So ~230 candidates are
+tested per fluid particle and ~60 % of them are rejected on a data-dependent branch. At
+22.5 ns (58 cycles) per evaluated pair (255 ms per evaluation, one thread), the candidate
+tests (a mispredicted branch costs ~15
+cycles), one square root and two divisions per pair dominate; memory traffic does not: a
+300k evaluation reads the view arrays (8 doubles per entry, 19 MB) and writes the
+per-thread accumulators (64 B per particle per thread, 38 MB at 2 threads) essentially
+once, since consecutive targets share their strips (cell-sorted order), i.e. ~0.2 GB/s
+against the ~10 GB/s a core streams. Estimated limit of this scalar code: ~20 cycles per
+pair (sqrt and division latencies overlapped, no branch misses) -> 11.3 M pairs in 87 ms,
+3.4 M particle-evaluations/s per core, ~6.8 M/s on 2 cores; we are at 0.31x of it.
+Two threads: 1.79 M/s CPU-normalised DBC (1.69x one thread; static partition of the fluid
+over the threads, and particles near walls do more work). Going further
+needs SIMD over candidates (branch-free masks cost more here, 60 % of the lanes wasted)
+or a tighter candidate set (finer cells cost more strip set-ups than they save:
+cell_reach = 3, 1.9 candidates per neighbour, ran 1.25x slower). mDBC adds one corrected
+interpolation per active boundary particle (32k at 300k particles, ~127 fluid
+neighbours each, 4.1 M pairs), done in the symplectic predictor only (as DualSPHysics'
+default).
 """
 
 from __future__ import annotations
@@ -73,11 +110,35 @@ def dp_for(build, n_target: int, coefh: float, dim: int) -> float:
     return dp
 
 
+def candidates_per_pair(reach: int, dim: int, samples: int = 2000) -> float:
+    """Neighbour-view entries a target visits per entry within 2h, from the cell geometry:
+    cells of edge 2h/reach, (2*reach + 1)^(dim-1) x-strips trimmed to the 2h sphere's chord
+    at each strip's closest y-z distance (neighbours.strip), for a target placed uniformly
+    in its cell and a uniform particle density (Monte Carlo over the target position)."""
+    rng = np.random.default_rng(0)
+    size, r2max = 2.0 / reach, 4.0  # h = 1
+    rows = range(-reach, reach + 1)
+    total = 0.0
+    for x, y, z in rng.uniform(0, size, (samples, 3)):
+        for cy in (rows if dim == 3 else (0,)):
+            for cz in rows:
+                dy = max(cy * size - y, y - cy * size - size, 0.0) if dim == 3 else 0.0
+                dz = max(cz * size - z, z - cz * size - size, 0.0)
+                rem = r2max - dy * dy - dz * dz
+                if rem > 0:
+                    w = np.sqrt(rem)
+                    cells = np.floor((x + w) / size) - np.floor((x - w) / size) + 1
+                    total += cells * size ** (dim - 1) * size
+    ball = 4.0 / 3.0 * np.pi * 8.0 if dim == 3 else np.pi * 4.0
+    return total / samples / ball
+
+
 def bench(build, n_target, coefh, boundary, steps, dim, integrator="symplectic"):
     dp = dp_for(build, n_target, coefh, dim)
     tracemalloc.start()
     case, s, domain = build(dp, coefh, boundary)
     s.integrator = integrator
+    s.threads = numba.get_num_threads()
     sim = sph.Simulation(case, s, domain=domain)
     del case
     sim.step()  # compile + warm caches
@@ -89,17 +150,22 @@ def bench(build, n_target, coefh, boundary, steps, dim, integrator="symplectic")
     tracemalloc.stop()
     n = sim.particles.n
     evals = sim.evaluations - ev0
+    nbr = float(sim.nfluid[sim.particles.fluid].mean())  # fluid neighbours within 2h
     return dict(case=f"{dim}D dam break", n=n, nf=sim.particles.nf, dp=dp, h_dp=s.h / dp,
                 bc=boundary, integ=integrator, steps=steps, evals=evals, wall=wall,
                 rate=n * evals / wall, cpu_rate=n * evals * numba.get_num_threads() / cpu,
-                t_sim=sim.t, mem=mem / n)
+                t_sim=sim.t, mem=mem / n, nbr=nbr)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
     ap.add_argument("--steps", type=int, default=None, help="timed steps per case")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="numba threads (default: all); 1 gives CPU cost on a busy machine")
     args = ap.parse_args(argv)
+    if args.threads:
+        numba.set_num_threads(args.threads)
     if args.quick:
         plan = [(dambreak3d, 100_000, sph.DAMBREAK_COEFH, "dbc", 3),
                 (dambreak3d, 100_000, sph.DAMBREAK_COEFH, "mdbc", 3),
@@ -115,7 +181,7 @@ def main(argv=None):
     rows = []
     head = (f"{'case':14s} {'particles':>9s} {'fluid':>8s} {'dp[m]':>8s} {'h/dp':>5s} {'bc':>5s} "
             f"{'steps':>5s} {'evals':>5s} {'wall[s]':>8s} {'Mpe/s':>6s} {'cpu Mpe/s':>9s} "
-            f"{'B/part':>7s} {'load':>5s}")
+            f"{'B/part':>7s} {'nbrs':>5s} {'load':>5s}")
     print(head)
     for build, n, c, bc, dim in plan:
         r = bench(build, n, c, bc, steps, dim)
@@ -123,7 +189,7 @@ def main(argv=None):
         print(f"{r['case']:14s} {r['n']:9d} {r['nf']:8d} {r['dp']:8.5f} {r['h_dp']:5.2f} "
               f"{r['bc']:>5s} {r['steps']:5d} {r['evals']:5d} {r['wall']:8.2f} "
               f"{r['rate'] / 1e6:6.3f} {r['cpu_rate'] / 1e6:9.3f} {r['mem']:7.0f} "
-              f"{os.getloadavg()[0]:5.1f}", flush=True)
+              f"{r['nbr']:5.0f} {os.getloadavg()[0]:5.1f}", flush=True)
 
     def pick(dim, bc, h_dp, n):
         cand = [r for r in rows if r["case"].startswith(f"{dim}D") and r["bc"] == bc
@@ -142,6 +208,8 @@ def main(argv=None):
     print(f"sph_2d_dambreak_{r2['n'] // 1000}k_cpu: {r2['cpu_rate'] / 1e6:.3f} "
           "M particle-evaluations/s")
     print(f"sph_memory_per_particle: {max(r['mem'] for r in rows):.0f} B")
+    print(f"sph_threads: {numba.get_num_threads()} threads")
+    print(f"sph_3d_candidates_per_neighbour: {candidates_per_pair(2, 3):.2f} x")
     return 0
 
 
