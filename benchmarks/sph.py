@@ -28,29 +28,28 @@ pessimistic; CPU-normalised = particle-evaluations per process CPU second per th
 
 What limits the speed. A fluid particle has ~164 fluid neighbours within 2h (4/3 pi
 (2h/dp)^3 = 174 for a full sphere). The pair-symmetric loop evaluates each fluid-fluid pair
-once (~82 per particle) plus its boundary pairs, ~90 pair evaluations per fluid particle
-(11.3 M per evaluation at 300k),
-and visits ``sph_3d_candidates_per_neighbour`` = 2.52 candidates per neighbour found (cells
-of size h, x-strips trimmed to the sphere's chord at the strip's nearest y-z distance; the
-sphere/cube ratio of an untrimmed 5^3-cell block would be 3.7). So ~230 candidates are
-tested per fluid particle and ~60 % of them are rejected on a data-dependent branch. At
+once (~82 per particle) plus its boundary pairs: ~90 pair evaluations per fluid particle,
+11.3 M per evaluation at 300k. It visits ``sph_3d_candidates_per_neighbour`` = 2.52
+candidates per neighbour found (cells of size h, x-strips trimmed to the sphere's chord at
+the strip's nearest y-z distance; an untrimmed 5^3-cell block would be 3.7), so ~230
+candidates per fluid particle, ~60 % of them rejected on a data-dependent branch. At
 22.5 ns (58 cycles) per evaluated pair (255 ms per evaluation, one thread), the candidate
-tests (a mispredicted branch costs ~15
-cycles), one square root and two divisions per pair dominate; memory traffic does not: a
-300k evaluation reads the view arrays (8 doubles per entry, 19 MB) and writes the
-per-thread accumulators (64 B per particle per thread, 38 MB at 2 threads) essentially
-once, since consecutive targets share their strips (cell-sorted order), i.e. ~0.2 GB/s
-against the ~10 GB/s a core streams. Estimated limit of this scalar code: ~20 cycles per
-pair (sqrt and division latencies overlapped, no branch misses) -> 11.3 M pairs in 87 ms,
-3.4 M particle-evaluations/s per core, ~6.8 M/s on 2 cores; we are at 0.31x of it.
-Two threads: 1.79 M/s CPU-normalised DBC (1.69x one thread; static partition of the fluid
-over the threads, and particles near walls do more work). Going further
-needs SIMD over candidates (branch-free masks cost more here, 60 % of the lanes wasted)
-or a tighter candidate set (finer cells cost more strip set-ups than they save:
+tests (a mispredicted branch costs ~15 cycles) and the dependency chain of each pair (sqrt,
+kernel, two divisions) dominate. The divisions' throughput does not (replacing mDBC's
+per-pair 1/rho_j by a multiplication saved nothing: 30.9 vs 30.8 ms at 100k), nor does
+memory traffic: a 300k evaluation reads the view arrays (8 doubles per entry, 19 MB) and
+writes the per-thread accumulators (64 B per particle per thread, 38 MB at 2 threads)
+essentially once, since consecutive targets share their strips (cell-sorted order), i.e.
+~0.2 GB/s against the ~10 GB/s a core streams. Estimated limit of this scalar code: ~20
+cycles per pair (sqrt and division latencies overlapped, no branch misses) -> 11.3 M pairs
+in 87 ms, 3.4 M particle-evaluations/s per core, ~6.8 M/s on 2 cores; we are at 0.31x of
+it. Two threads: 1.79 M/s CPU-normalised DBC (1.69x one thread; static partition of the
+fluid over the threads, and particles near walls do more work). Going further needs SIMD
+over candidates (branch-free masks cost more here: mDBC 31 -> 53 ms, 60 % of the lanes
+wasted) or a tighter candidate set (finer cells cost more strip set-ups than they save:
 cell_reach = 3, 1.9 candidates per neighbour, ran 1.25x slower). mDBC adds one corrected
-interpolation per active boundary particle (32k at 300k particles, ~127 fluid
-neighbours each, 4.1 M pairs), done in the symplectic predictor only (as DualSPHysics'
-default).
+interpolation per active boundary particle (32k at 300k particles, ~127 fluid neighbours
+each, 4.1 M pairs), done in the symplectic predictor only (as DualSPHysics' default).
 """
 
 from __future__ import annotations
