@@ -20,7 +20,7 @@ al. 2021) and 1 - d1 is not available. Full runs take hours on this machine unti
 axisymmetric SPH mode (issue 9) makes the calm-water runs cheap; runs are cached, so a
 rerun costs only the fast rows.
 
-    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp ...]
+    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp ...] [--duration S]
 """
 
 from __future__ import annotations
@@ -36,11 +36,10 @@ import numpy as np
 
 from wectool.cache import cached_bem, cached_sph
 from wectool.correction import ViscousCorrection, correction_from_runs
-from wectool.metrics import harmonic_fit, index_of_agreement
 from wectool.model import FrequencyModel
 from wectool.plots import speed_accuracy
 from wectool.scene import load_scene, scene_from_dict
-from wectool.speedaccuracy import Row, bem_rows, fast_rows, scene_frequency
+from wectool.speedaccuracy import Row, bem_rows, fast_rows, heave_errors, scene_frequency
 from wectool.sph.wec import options, read_series
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -98,10 +97,8 @@ def scene_rows(scene, runs, correction, hydro, panels):
             rows.append(Row("SPH", f"dp = {dp:g} m (reference)", float(s["attrs"]["wall_s"]), math.nan, math.nan))
             continue
         keep = ref["time"] >= t0
-        z = np.interp(ref["time"][keep], s["time"], s["heave"])
-        a, a_ref = abs(harmonic_fit(ref["time"][keep], z, f)), abs(harmonic_fit(ref["time"][keep], ref["heave"][keep], f))
-        rows.append(Row("SPH", f"dp = {dp:g} m", float(s["attrs"]["wall_s"]), abs(a - a_ref) / a_ref,
-                        1 - index_of_agreement(z, ref["heave"][keep])))
+        rows.append(Row("SPH", f"dp = {dp:g} m", float(s["attrs"]["wall_s"]),
+                        *heave_errors(s["time"], s["heave"], ref["time"][keep], ref["heave"][keep], f)))
     return rows, ref_text
 
 
@@ -123,6 +120,7 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="cheap rows plus one coarse Case130 SPH run")
     ap.add_argument("--out", default=str(ROOT / "runs" / "speed_accuracy"), help="folder for PNG and table")
     ap.add_argument("--correction", help="ViscousCorrection HDF5 (default: fitted to the Case130 reference run)")
+    ap.add_argument("--duration", type=float, help="simulated SPH time [s] (default: the scene's; --quick 4 s)")
     ap.add_argument("--scenes", nargs="+", choices=sorted(SCENES), default=sorted(SCENES), help="which scenes")
     ap.add_argument("--dp", type=float, nargs="+",
                     help="SPH dps (default: --quick 0.2 m for Case130; else the quick preset's dp and 0.75 of it)")
@@ -133,9 +131,9 @@ def main(argv=None):
         """(dps, duration) of the scene's SPH runs: --quick one coarse short Case130 run; else
         the quick preset's dp (of the mode the scene runs in) and 0.75 of it."""
         if args.quick:
-            return (args.dp or [0.2], 4.0) if scene.force is not None else ([], None)
+            return (args.dp or [0.2], args.duration or 4.0) if scene.force is not None else ([], None)
         dp = options(scene).dp
-        return args.dp or [dp, round(0.75 * dp, 4)], None
+        return args.dp or [dp, round(0.75 * dp, 4)], args.duration
     correction = ViscousCorrection.load(args.correction) if args.correction else None
     table = ["| scene | method | setting | runtime [s] | amplitude error | 1 - d1 |", "|---|---|---|---|---|---|"]
     lines = []

@@ -28,7 +28,8 @@ class Row:
         return (self.method, self.setting, self.runtime, self.amplitude_error, self.one_minus_d1)
 
 
-def _errors(t, z, t_ref, z_ref, frequency):
+def heave_errors(t, z, t_ref, z_ref, frequency):
+    """(amplitude error, 1 - d1) of heave z(t) against z_ref(t_ref) at ``frequency`` [Hz]."""
     zi = np.interp(t_ref, t, z)
     a, a_ref = abs(harmonic_fit(t_ref, zi, frequency)), abs(harmonic_fit(t_ref, z_ref, frequency))
     return abs(a - a_ref) / a_ref, 1.0 - index_of_agreement(zi, z_ref)
@@ -85,13 +86,13 @@ def fast_rows(scene, hydro, reference: dict, correction=None, t_start: float = 0
             continue
         model = FrequencyModel(scene.device, hydro, pto=scene.pto, correction=corr)
         wall, z = best_of(lambda: _frequency_domain_z(model, scene, t_ref), warm=True)
-        rows.append(Row("frequency domain", label, wall, *_errors(t_ref, z, t_ref, z_ref, f)))
+        rows.append(Row("frequency domain", label, wall, *heave_errors(t_ref, z, t_ref, z_ref, f)))
         drag = getattr(corr, "cd", 0.0) if corr is not None else 0.0
         solver = Cummins(scene.device, hydro, pto=scene.pto, correction=corr, omega_ref=2 * np.pi * f)
         wall, ts = best_of(lambda: solver.run(float(reference["time"][-1]), dt, forcing, ramp_time=scene.run.ramp_time),
                            repeat=2, warm=True)
         rows.append(Row("Cummins", label + (f" (Cd = {drag:.2g})" if drag else ""), wall,
-                        *_errors(ts.t, ts.z, t_ref, z_ref, f)))
+                        *heave_errors(ts.t, ts.z, t_ref, z_ref, f)))
     return rows
 
 
@@ -114,7 +115,7 @@ def bem_rows(device, omega, depth, panel_sizes, frequency: float, scene=None, re
         keep = reference["time"] >= t_start
         t_ref, z_ref = reference["time"][keep], reference["heave"][keep]
         return [Row("BEM", f"{n} panels ({s:g} m)", w,
-                    *_errors(t_ref, _frequency_domain_z(FrequencyModel(device, h, pto=scene.pto), scene, t_ref),
+                    *heave_errors(t_ref, _frequency_domain_z(FrequencyModel(device, h, pto=scene.pto), scene, t_ref),
                              t_ref, z_ref, frequency)) for s, w, h, n in results]
     zi = [complex(FrequencyModel(device, h).impedance(2 * np.pi * frequency)) for _, _, h, _ in results]
     return [Row("BEM", f"{n} panels ({s:g} m)", w, abs(z - zi[-1]) / abs(zi[-1]), math.nan)
