@@ -91,3 +91,17 @@ def test_bad_correction_tables_name_the_field(change, field):
     with pytest.raises(wectool.SceneError) as exc:
         correction_scenes(scene_from_dict(_raw(**change)))
     assert exc.value.field == field
+
+
+def test_a_multisine_scene_runs_each_rms():
+    from pathlib import Path
+
+    from wectool.correct import correction_scenes
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "case063_multisine.toml"
+    import tomllib
+
+    raw = tomllib.loads(path.read_text())
+    raw["correction"] = {"rms": [150.0, 300.0]}
+    scenes = correction_scenes(scene_from_dict(raw, base=path.parent, path=path))
+    assert [s.force.rms for s in scenes] == [150.0, 300.0] and scenes[0].name == "Case063_150Nrms"

@@ -86,6 +86,30 @@ def test_runs_at_several_amplitudes_recover_the_cummins_drag(tmp_path, wavebot_d
     assert again.provenance["runs"][0]["label"] == "cummins 150 N 0.5 Hz"
 
 
+def test_multisine_runs_recover_the_drag_by_stochastic_linearisation(wavebot_device, analytic_wavebot_hydro):
+    """Cummins runs with a true quadratic force under a pink multisine (Case063's kind, 50 s
+    period) at three rms levels. The fit uses c_v = sqrt(8/pi) sigma_v per component, exact
+    for Gaussian velocity only: a periodic multisine is nearly Gaussian, so Cd comes back
+    within 10 % and b_f within 20 % (measured: 1.28 and 68.8 for 1.2 and 60, seed 63)."""
+    from wectool.control import MultisineForce
+    from wectool.correction import correction_from_runs
+    from wectool.model import Correction, FrequencyModel
+    from wectool.timedomain import Cummins
+
+    area = wavebot_device.hydrostatics().waterplane_area
+    solver = Cummins(wavebot_device, analytic_wavebot_hydro, correction=Correction(60.0, 1.2, area))
+    runs = []
+    for rms in (50.0, 200.0, 600.0):
+        sig = MultisineForce(0.3, 1.0, 50.0, rms, seed=63)
+        ts = solver.run(150.0, 0.01, [sig])
+        runs.append({"time": ts.t, "force": ts.f_ext, "velocity": ts.v, "signal": sig})
+    corr = correction_from_runs(runs, FrequencyModel(wavebot_device, analytic_wavebot_hydro).impedance, area,
+                                rho=wavebot_device.rho)
+    assert len(corr.observations["omega"]) == 3 * 36  # one observation per component and run
+    assert corr.cd == pytest.approx(1.2, rel=0.1)
+    assert corr.b_f(3.0) == pytest.approx(60.0, rel=0.2)
+
+
 def test_a_record_shorter_than_one_period_is_refused():
     from wectool.control import MonochromaticForce
     from wectool.correction import run_observations
