@@ -95,6 +95,12 @@ def _mesh_cases(tmp_path):
     flipped_one = f.copy()
     flipped_one[0] = flipped_one[0, ::-1]
     cases["mixed_winding.obj"] = (v, flipped_one, "inconsistent face orientation")
+    cases["overlapping.obj"] = (np.concatenate([v, v + [0.3, 0.0, 0.0]]), np.concatenate([f, f + len(v)]),
+                                "is self-intersecting")
+    dented = v.copy()
+    tip = np.argmax(dented[:, 0])
+    dented[tip, 0] = -1.5 * dented[:, 0].max()  # one vertex pushed out through the far side
+    cases["pushed_through.obj"] = (dented, f, "is self-intersecting")
     written = {}
     for name, (vv, ff, msg) in cases.items():
         path = tmp_path / name

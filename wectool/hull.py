@@ -274,12 +274,70 @@ def _boundary_edges(faces: np.ndarray) -> np.ndarray:
     return uniq[count == 1]
 
 
+def _candidate_pairs(tri: np.ndarray) -> np.ndarray:
+    """Face pairs (i < j) whose bounding boxes overlap: faces binned into a uniform grid of
+    cell size = the largest box edge (each face then spans at most 2 cells per axis)."""
+    lo, hi = tri.min(axis=1), tri.max(axis=1)
+    size = max(float(np.max(hi - lo)), 1e-300)
+    ilo = np.floor((lo - lo.min(axis=0)) / size).astype(np.int64)
+    ihi = np.floor((hi - lo.min(axis=0)) / size).astype(np.int64)
+    dims = ihi.max(axis=0) + 2
+    face, key = [], []
+    for d in np.ndindex(2, 2, 2):
+        c = ilo + np.array(d)
+        keep = np.all(c <= ihi, axis=1)
+        face.append(np.flatnonzero(keep))
+        key.append((c[keep, 0] * dims[1] + c[keep, 1]) * dims[2] + c[keep, 2])
+    face, key = np.concatenate(face), np.concatenate(key)
+    order = np.argsort(key, kind="stable")
+    face, key = face[order], key[order]
+    pairs = []
+    for k in range(1, len(key)):
+        same = key[k:] == key[:-k]
+        if not same.any():
+            break
+        pairs.append(np.stack([face[:-k][same], face[k:][same]], axis=1))
+    if not pairs:
+        return np.zeros((0, 2), np.int64)
+    pairs = np.sort(np.concatenate(pairs), axis=1)
+    n = np.int64(len(tri))
+    code = np.sort(pairs[pairs[:, 0] != pairs[:, 1]] @ np.array([n, 1], np.int64))
+    code = code[np.r_[True, code[1:] != code[:-1]]]
+    pairs = np.stack([code // n, code % n], axis=1)
+    overlap = np.all((lo[pairs[:, 0]] <= hi[pairs[:, 1]]) & (lo[pairs[:, 1]] <= hi[pairs[:, 0]]), axis=1)
+    return pairs[overlap]
+
+
+def self_intersections(vertices: np.ndarray, faces: np.ndarray, block: int = 20000) -> int:
+    """Number of face pairs that share no vertex yet touch or cross: the separating-axis
+    test (face normals, the 9 edge-edge cross products, and the in-plane edge normals for
+    coplanar faces) on the pairs whose bounding boxes overlap."""
+    tri = vertices[faces]
+    pairs = _candidate_pairs(tri)
+    shared = (faces[pairs[:, 0]][:, :, None] == faces[pairs[:, 1]][:, None, :]).any(axis=(1, 2))
+    pairs = pairs[~shared]
+    tol = 1e-9 * float(np.ptp(vertices, axis=0).max())
+    hits = 0
+    for k in range(0, len(pairs), block):
+        a, b = tri[pairs[k:k + block, 0]], tri[pairs[k:k + block, 1]]
+        ea, eb = a[:, [1, 2, 0]] - a, b[:, [1, 2, 0]] - b
+        na, nb = np.cross(ea[:, 0], ea[:, 1]), np.cross(eb[:, 0], eb[:, 1])
+        axes = np.concatenate([na[:, None], nb[:, None], np.cross(ea[:, :, None], eb[:, None, :]).reshape(-1, 9, 3),
+                               np.cross(na[:, None], ea), np.cross(nb[:, None], eb)], axis=1)
+        pa, pb = np.einsum("pkd,pvd->pkv", axes, a), np.einsum("pkd,pvd->pkv", axes, b)
+        gap = tol * np.linalg.norm(axes, axis=2)
+        apart = (pa.max(axis=2) < pb.min(axis=2) - gap) | (pb.max(axis=2) < pa.min(axis=2) - gap)
+        hits += int(np.sum(~apart.any(axis=1)))
+    return hits
+
+
 def check_triangle_mesh(vertices: np.ndarray, faces: np.ndarray, name: str) -> None:
     """Raise MeshError naming ``name`` when a hull mesh is unusable.
 
     Checks: finite vertices, valid indices, no degenerate faces, manifold edges, a boundary
-    (if any) only along the waterline z = 0, consistent winding, outward normals, and a
-    non-empty submerged part.
+    (if any) only along the waterline z = 0, consistent winding, outward normals, a
+    non-empty submerged part, and no self-intersection (faces crossing faces they share no
+    vertex with).
     """
     if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) < 3:
         raise MeshError(name, "needs at least 3 vertices with 3 coordinates")
@@ -320,3 +378,6 @@ def check_triangle_mesh(vertices: np.ndarray, faces: np.ndarray, name: str) -> N
         raise MeshError(name, "has inward-pointing normals (negative enclosed volume); flip the face winding")
     if vertices[:, 2].min() >= 0:
         raise MeshError(name, "has no submerged part: every vertex is at or above z = 0")
+    crossing = self_intersections(vertices, faces)
+    if crossing:
+        raise MeshError(name, f"is self-intersecting: {crossing} pairs of faces cross each other")
