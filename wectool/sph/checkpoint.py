@@ -22,7 +22,10 @@ to nothing. The file is written under a temporary name, fsync'ed and renamed
 
 :class:`Checkpointer` writes at an interval of simulated and/or wall time and, when the
 run receives SIGINT or SIGTERM, after the current step, then stops the run with
-:class:`wectool.errors.Interrupted`.
+:class:`wectool.errors.Interrupted`. A resumable record goes through a run callback whose
+state travels in /extra (:class:`wectool.sph.wec.Recorder`); the ``output`` and
+``snapshots`` writers of ``Simulation.run`` start afresh with each call. The SPH model has
+no random state (irregular waves are drawn from the scene's seed when the tank is built).
 """
 
 from __future__ import annotations
