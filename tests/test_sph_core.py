@@ -96,11 +96,14 @@ def _all_pairs_rates(p, s, c0):
     f = np.where(pair, -5 * kernels.alpha_d(h, s.dim) / h**2 * np.clip(1 - q / 2, 0, 1) ** 3, 0)
     vr = ((v[:, None, :] - v[None, :, :]) * r).sum(axis=2)
     eta2 = 0.01 * h * h
-    visc = np.where(vr < 0, -s.alpha * c0 * h * vr / (r2 + eta2) * 2 / (rho[:, None] + rho[None, :]), 0)
+    rho_ab = (rho[:, None] + rho[None, :]) / 2
+    visc = np.where(vr < 0, -s.alpha * c0 * h * vr / (r2 + eta2) / rho_ab, 0)
     coef = m * f * ((prs[:, None] + prs[None, :]) / np.outer(rho, rho) + visc)
     ace = -(coef[:, :, None] * r).sum(axis=1)
     ff = pair & fluid[:, None] & fluid[None, :]
-    psi = rho[None, :] - rho[:, None] + rho0 * -s.gravity / c0**2 * r[:, :, 2]
+    k = (rho0 / rho) ** 5  # Tait hydrostatic density gradient, second order over the pair
+    hydro = -s.gravity / c0**2 * rho0 * (k[:, None] + k[None, :]) / 2
+    psi = rho[None, :] - rho[:, None] + hydro * r[:, :, 2]
     diff = 2 * s.delta * h * c0 * psi * f * r2 / (r2 + eta2) * m / rho[None, :]
     drho = (m * f * vr).sum(axis=1) - np.where(ff, diff, 0).sum(axis=1)
     return ace.T, drho, (pair & fluid[None, :]).sum(axis=1)

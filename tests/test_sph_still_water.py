@@ -10,9 +10,9 @@ from wectool import sph
 from sph_cases import speeds, tank_case
 
 
-def settle(dim, dp, length, depth, t_end, **kw):
-    case, s = tank_case(dim, dp, length, depth, **kw)
-    w = 0.0 if dim == 2 else length / 2
+def settle(dim, dp, length, depth, t_end, width=None, **kw):
+    case, s = tank_case(dim, dp, length, depth, width=width, **kw)
+    w = 0.0 if dim == 2 else (width or length) / 2
     zs = np.array([0.1, 0.3, 0.5, 0.7]) * depth
     xs = np.linspace(0.25, 0.75, 3) * length
     probes = [sph.Probe(f"p{k}", "pressure", (length / 2, w, z)) for k, z in enumerate(zs)]
@@ -49,10 +49,10 @@ def test_still_water_2d_small():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp = 2.5 cm: pressure within 1.2 %, surface flat to "
-                          "0.8 mm, mass exact, but the settling motion still reaches 1.2 % of "
-                          "sqrt(g*h) after 5 s (spec: 1 %)", strict=False)
 def test_still_water_2d_1m_5s():
+    """Measured (dp = 2.5 cm, 40 layers, ~5 min): pressure within 0.96 %, residual speed
+    0.90 % of sqrt(g*h), surface flat to 0.3 mm. With the linearised Fourtakas hydrostatic
+    term the speed stayed at 1.2-1.3 % (the diffusion kept driving the column)."""
     check(settle(2, 0.025, 1.0, 1.0, 5.0))
 
 

@@ -6,9 +6,13 @@ gradW_ab = F(r)*r_ab with F from :mod:`kernels`, m the common particle mass):
   drho_a/dt = sum_b m*v_ab.gradW_ab + D_a
   D_a       = 2*delta*h*c0*sum_b psi_ab * (r_ba.gradW_ab)/(r_ab^2 + eta^2) * m/rho_b
               psi_ab = rho_b - rho_a                  (Molteni & Colagrossi 2009)
-              psi_ab = (rho_b - rho_a) - (rho_b^H - rho_a^H),  rho_b^H - rho_a^H
-                     = rho0*g.(x_b - x_a)/c0^2        (Fourtakas et al. 2019)
-              applied between fluid particles only
+              psi_ab = (rho_b - rho_a) - (rho_b^H - rho_a^H)  (Fourtakas et al. 2019),
+              rho_b^H - rho_a^H = rho0*g.(x_b - x_a)/c0^2*((rho0/rho_a)^5 + (rho0/rho_b)^5)/2
+              applied between fluid particles only. The hydrostatic difference is the
+              Tait one, drho^H/dz = rho0*g_z/c0^2*(rho0/rho)^5, to second order over the pair
+              (the linear rho0*g.(x_b - x_a)/c0^2 is 5 % too steep at 1 m depth, c0 =
+              10 sqrt(g h): the diffusion then drives the hydrostatic column, most where the
+              kernel is cut by the floor and the surface, and the water never comes to rest)
   dv_a/dt   = -sum_b m*((p_a + p_b)/(rho_a*rho_b) + Pi_ab)*gradW_ab + g
   Pi_ab     = -alpha*c0*mu_ab/rho_ab if v_ab.r_ab < 0, mu_ab = h*v_ab.r_ab/(r_ab^2 + eta^2)
   p         = B*((rho/rho0)^7 - 1),  B = c0^2*rho0/7      (Tait),  eta^2 = 0.01*h^2
@@ -116,7 +120,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
     h2x4, invh, ac0 = 4.0 * h * h, 1.0 / h, 2.0 * alpha * c0 * h
     nc = ncx * ncy * ncz
     n = pos.shape[1]
-    hydro = fourtakas * rho0 * gz / (c0 * c0)  # rho^H_b - rho^H_a = hydro*(z_b - z_a)
+    # rho^H_b - rho^H_a = hydro*(k_a + k_b)*(z_b - z_a), k = (rho0/rho)^5
+    hydro = 0.5 * fourtakas * rho0 * gz / (c0 * c0)
     axi, rmin = cst[AXI] != 0.0, cst[RMIN]
     acc = np.zeros((threads, n, 8))  # threads = numba.get_num_threads() of the caller
     for i in prange(nb, n):
@@ -127,6 +132,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
         invri = 1.0 / rhoi
         pi = tait(rhoi, rho0, b)
         mi = m * nw[i] if axi else m
+        ki = rho0 * invri
+        ki = ki * ki * ki * ki * ki  # k_a = (rho0/rho_a)^5
         inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
         ix, iy, iz = cell_of(xi, yi, zi, lo, inv, ncx, ncy, ncz)
         ax = ay = az = dr = vmax = 0.0
@@ -168,7 +175,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
                         ddiff = 0.0
                         if fluid:
                             cnt += 1
-                            psi = rhoj - rhoi + hydro * dz  # dz = z_a - z_b
+                            kj = rho0 * invrj
+                            psi = rhoj - rhoi + hydro * (ki + kj * kj * kj * kj * kj) * dz
                             ddiff = d2hc * psi * f * r2 * inv_r2
                         ax -= mj * coef * dx
                         ay -= mj * coef * dy
