@@ -118,6 +118,14 @@ def test_run_that_does_not_fit_is_refused_before_it_starts(tmp_path, monkeypatch
     assert "GB of memory (0.05 GB available)" in capsys.readouterr().out
 
 
+def test_run_without_disk_for_its_checkpoints_is_refused(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(wec, "free_disk", lambda folder: 1e3)
+    with pytest.raises(SceneError, match=r"checkpoints of \d+ particles need about [0-9.e+-]+ GB, more than the 1e-06 GB free") as e:
+        wec.run_scene(_scene({"dp": 0.3, "duration": 0.05, "threads": 1}), tmp_path / "o", progress=False)
+    assert e.value.field == "--out" and not (tmp_path / "o").exists()
+    assert "GB of disk for checkpoints (1e-06 GB free)" in capsys.readouterr().out
+
+
 @pytest.mark.parametrize("how", ["scene", "force"])
 def test_memory_guard_can_be_overridden(tmp_path, monkeypatch, how, analytic_wavebot_hydro):
     monkeypatch.setattr(wec, "available_memory", lambda: 50e6)

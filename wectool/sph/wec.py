@@ -21,9 +21,9 @@ series as an uninterrupted run, bit for bit at a fixed thread count. A finished 
 moves the series into place and deletes its checkpoint; an unstable one keeps the last
 good checkpoint.
 
-Before a run the particle count and the memory it needs (:func:`memory_needed`) are
-printed, and a run that would not fit in the available memory is refused unless
-``allow_large`` (or ``force``). dp must resolve the float (radius >= 2 dp, draft >= dp)
+Before a run the particle count, the memory it needs (:func:`memory_needed`) and the disk
+space of its checkpoints are printed, and a run that would not fit in the available
+memory or disk is refused unless ``allow_large`` (or ``force``). dp must resolve the float (radius >= 2 dp, draft >= dp)
 and, in waves, the wavelength (>= 10 dp).
 
 The [sph] table of the scene (validated here): preset ("quick" | "paper"), dp [m],
@@ -62,6 +62,9 @@ KEYS = ("preset", "dp", "duration", "coefsound", "coefh", "alpha", "cfl", "every
 # 0.1 and 0.06 m (27k and 112k particles; `python benchmarks/sph_memory.py`; 874 B between
 # 0.15 and 0.1 m with --quick), rounded up for the copy a checkpoint restore reads.
 BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1000.0
+# A checkpoint file: 261 B per particle measured (radiation tank, dp = 0.1 m, 27k
+# particles, 7.1 MB); while one is written the previous one still exists.
+CHECKPOINT_BYTES_PER_PARTICLE = 300.0
 
 
 @dataclass(frozen=True)
@@ -193,16 +196,34 @@ def estimated_particles(scene, opts: SphOptions) -> int:
     return int(round(nf * r**dim + nb * r ** (dim - 1)))
 
 
-def check_memory(scene, opts: SphOptions, particles: int, force: bool = False) -> None:
-    """Print the particles and the memory the run needs; refuse it (SceneError) when that
-    exceeds the available memory, unless sph.allow_large or ``force``."""
+def free_disk(folder) -> float:
+    """Free space [B] on the file system that holds ``folder`` (or its nearest existing parent)."""
+    import shutil
+
+    folder = Path(folder).absolute()
+    while not folder.exists():
+        folder = folder.parent
+    return float(shutil.disk_usage(folder).free)
+
+
+def check_resources(scene, opts: SphOptions, particles: int, out, force: bool = False) -> None:
+    """Print the particles, the memory and the checkpoint disk space the run needs; refuse
+    it (SceneError) when either exceeds what is free, unless sph.allow_large or ``force``."""
     need, avail = memory_needed(particles), available_memory()
+    disk, free = 2 * CHECKPOINT_BYTES_PER_PARTICLE * particles, free_disk(out)
     print(f"{scene.name}: about {particles} particles at dp = {opts.dp:g} m, about {need / 1e9:.3g} GB of memory"
-          + ("" if avail is None else f" ({avail / 1e9:.3g} GB available)"), flush=True)
-    if avail is not None and need > avail and not (opts.allow_large or force):
+          + ("" if avail is None else f" ({avail / 1e9:.3g} GB available)")
+          + f", {disk / 1e9:.3g} GB of disk for checkpoints ({free / 1e9:.3g} GB free)", flush=True)
+    if opts.allow_large or force:
+        return
+    if avail is not None and need > avail:
         raise SceneError("sph.dp", f"{opts.dp:g} m gives about {particles} particles needing about {need / 1e9:.3g} GB, "
                          f"more than the {avail / 1e9:.3g} GB available; coarsen dp (memory ~ 1/dp^3) or run "
                          "anyway with sph.allow_large = true or --force")
+    if disk > free:
+        raise SceneError("--out", f"{out}: the checkpoints of {particles} particles need about {disk / 1e9:.3g} GB, "
+                         f"more than the {free / 1e9:.3g} GB free there; free some space, write elsewhere (--out), "
+                         "or run anyway with sph.allow_large = true or --force")
 
 
 def build_tank(scene, opts: SphOptions):
@@ -417,7 +438,7 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
     if saved is not None and saved["extra"].get("scene") != fingerprint(scene):
         raise SceneError("--resume", f"{paths['checkpoint']} was written for another version of the scene "
                          "(only durations, threads and checkpoint settings may change); start over with --overwrite")
-    check_memory(scene, opts, estimated_particles(scene, opts), force)
+    check_resources(scene, opts, estimated_particles(scene, opts), out, force)
     out.mkdir(parents=True, exist_ok=True)
     remove_stale(paths["checkpoint"])
     tank = build_tank(scene, opts)
