@@ -451,6 +451,7 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
     attrs = {"dp": opts.dp, "c0": sim.c0, "preset": opts.preset, "particles": sim.particles.n,
              "scene": scene.name, "units": "SI: t [s], heave [m], velocity [m/s], force [N], moment [N m]"}
     # the estimate advanced the run a little: restart from a fresh tank for a clean record
+    del tank, sim  # (first: two runs at once would need twice the memory the guard allowed)
     tank = build_tank(scene, opts)
     sim = tank.simulation()
     wall_before = 0.0
