@@ -57,9 +57,8 @@ def test_still_water_2d_1m_5s():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp = 3 cm (10 layers), 3 s: pressure -3.2 % one dp above "
-                          "the floor and +2.1 % near the surface, residual speed 2.1 % of "
-                          "sqrt(g*h): the 3D settling takes longer and needs a finer dp",
-                   strict=False)
 def test_still_water_3d():
-    check(settle(3, 0.03, 0.4, 0.3, 3.0))
+    """1 m deep, 0.4 m x 0.2 m tank (walls on all four sides, 25 layers at dp = 4 cm).
+    Measured: pressure within 0.65 %, residual speed 0.45 % of sqrt(g*h), surface flat to
+    0.5 mm; ~20 min at load 3-7 (the boundary-heavy narrow tank makes mDBC the main cost)."""
+    check(settle(3, 0.04, 0.4, 1.0, 5.0, width=0.2))
