@@ -18,13 +18,22 @@ evaluation of one core, the fair comparison on a busy machine.
     python benchmarks/sph.py --quick --threads 1
 
 Measured (3D dam break, h/dp = 1.73, symplectic, 297,541 particles of which 42 % fluid;
-2-core Xeon at 2.6 GHz shared with other jobs at load average 5-6, so wall figures are
-pessimistic; CPU-normalised = particle-evaluations per process CPU second per thread):
+2-core Xeon at 2.6 GHz shared with other jobs; "old" is the gather kernel that evaluated
+each pair from both sides, with mDBC in both symplectic stages; CPU-normalised =
+particle-evaluations per process CPU second per thread):
 
-    kernel                             1 thread, CPU-normalised   2 threads, wall (load 6)
-    gather (each pair twice), DBC      0.67 M/s                    0.33 M/s (last session)
-    pair-symmetric, DBC                1.06 M/s                    0.57 M/s
-    pair-symmetric, mDBC               0.95 M/s (1.12x DBC)        0.45 M/s
+    kernel                      1 thread, CPU-norm.   2 threads, wall      2 threads, wall
+                                (load 5-6)            (load 1.9-2.4)       (load 6)
+    old, DBC                    0.67 M/s              0.68 M/s             0.33 M/s (last session)
+    old, mDBC                   0.59 M/s (1.15x)      0.56 M/s
+    pair-symmetric, DBC         1.06 M/s              0.88 M/s             0.57 M/s
+    pair-symmetric, mDBC        0.95 M/s (1.12x)      0.77 M/s             0.45 M/s
+
+Two threads give less than twice one thread's rate on this shared machine: with another
+job on one core, the static partition of prange makes the faster thread wait (at load 3,
+100k particles: 1.17 M/s wall with one thread, 0.94 M/s with two). mDBC/DBC cost is
+1.23x at 100k particles, 1.12x at 300k (its pairs, done once per step, are 0.56x the
+interaction pairs at 100k, 0.36x at 300k).
 
 What limits the speed. A fluid particle has ~164 fluid neighbours within 2h (4/3 pi
 (2h/dp)^3 = 174 for a full sphere). The pair-symmetric loop evaluates each fluid-fluid pair
