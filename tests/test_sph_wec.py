@@ -12,7 +12,7 @@ import pytest
 
 import wectool
 from wectool.scene import scene_from_dict
-from wectool.sph.wec import PRESETS, options, read_series, run_scene
+from wectool.sph.wec import AXISYMMETRIC_PRESETS, PRESETS, options, read_series, run_scene
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "wavebot_paper.json"
@@ -29,10 +29,12 @@ def _scene(sph=None, **run):
 
 
 def test_presets_fill_the_table():
-    quick = options(_scene({"preset": "quick"}))
+    quick = options(_scene({"preset": "quick", "mode": "3d"}))
     assert quick.dp == PRESETS["quick"]["dp"] and quick.duration == PRESETS["quick"]["max_duration"]
-    paper = options(_scene({"preset": "paper"}))
+    paper = options(_scene({"preset": "paper", "mode": "3d"}))
     assert paper.dp == 0.02 and paper.duration == 26.0
+    axi = options(_scene({"preset": "quick"}))  # a heaving float of revolution: r-z by default
+    assert axi.axisymmetric and axi.dp == AXISYMMETRIC_PRESETS["quick"]["dp"] and axi.duration == 26.0
     mine = options(_scene({"preset": "quick", "dp": 0.08, "duration": 4.0, "coefsound": 5}))
     assert (mine.dp, mine.duration, mine.coefsound) == (0.08, 4.0, 5.0)
     assert mine.settings(1.5).sound_speed(1.5) == pytest.approx(5 * math.sqrt(9.81 * 1.5))
@@ -61,10 +63,12 @@ def test_example_scenes_validate():
         assert opts.preset == "quick"
 
 
-def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro):
+@pytest.mark.parametrize("mode, dp", [("3d", 0.2), ("axisymmetric", 0.1)])
+def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro, mode, dp):
     numba.set_num_threads(1)
     try:
-        scene = _scene({"preset": "quick", "dp": 0.2, "duration": 0.06, "every": 0.01})
+        scene = _scene({"preset": "quick", "mode": mode, "dp": dp, "duration": 0.06, "every": 0.01,
+                        "settle": 0.05})
         h5, png = run_scene(scene, tmp_path, hydro=analytic_wavebot_hydro, progress=False)
     finally:
         numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)

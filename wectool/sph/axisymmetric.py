@@ -41,7 +41,13 @@ compatible: tried here, it let the square lattice's settling noise grow into a j
 axis within 3 s of still water. The hoop parts of the artificial viscosity and of the
 delta-SPH diffusion (both numerical regularisations, O(h)) are left out. The fluid force
 on a boundary ring k is M_k*dv_k/dt; summed over a body its z component is the heave
-force, its radial components cancel around each ring. Weights use r >= ``r_min`` (dp/4): a ring cannot shrink to the axis.
+force, its radial components cancel around each ring.
+
+Near the axis. The divergence divides by r_a, so it amplifies the particles' noise where
+r_a is small; weights and divergence use r >= r_min = dp/2, the radius of the first
+column of particles. With dp/4 particles that wandered towards the axis opened a void
+under the heaving float (Case130, dp = 0.05 m, at 6-8 s); with dp/2 the 26 s run is
+clean (tests/test_sph_axisymmetric.py checks the axis at rest).
 """
 
 from __future__ import annotations

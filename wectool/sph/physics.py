@@ -48,7 +48,7 @@ def constants(s: Settings, c0: float) -> np.ndarray:
     c[[H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI, RMIN]] = (
         h, s.mass, -5.0 * ad / h**2, s.rho0, c0 * c0 * s.rho0 / 7.0, c0, s.alpha,
         2.0 * s.delta * h * c0, 0.01 * h * h, -s.gravity, float(s.diffusion == "fourtakas"), ad,
-        float(s.axisymmetric), 0.25 * s.dp)
+        float(s.axisymmetric), 0.5 * s.dp)
     return c
 
 

@@ -26,7 +26,7 @@ from .generator import Case
 from .integrators import Symplectic, Verlet, cfl_dt
 from .neighbours import CellGrid, Symmetry, build, sort_particles
 from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
-from .physics import constants, interact, pressure, refresh_density
+from .physics import RMIN, constants, interact, pressure, refresh_density
 from .settings import SERIAL_BELOW, Settings
 from .stability import check_fixed_dt, check_step
 
@@ -54,7 +54,7 @@ class Simulation:
         self.particles = case.particles(s.rho0, self.c0, s.gravity)
         self.group_ids = case.group_ids
         self.periodic, self.symmetry = list(periodic), list(symmetry)
-        self.r_min = 0.25 * s.dp if s.axisymmetric else 0.0
+        self.r_min = float(self.cst[RMIN]) if s.axisymmetric else 0.0  # see axisymmetric
         if s.axisymmetric:
             self.particles.r0 = self.particles.pos[0].copy()
             if not any(sp.axis == 0 and sp.position == 0.0 for sp in self.symmetry):
@@ -210,6 +210,26 @@ class Simulation:
         lo, hi = pos.min(axis=1) - 4 * s.h, pos.max(axis=1) + 4 * s.h
         hi[2] += self.case.fluid_height()
         return lo, hi
+
+    def settle(self, duration: float, rate: float = 10.0) -> None:
+        """Relax the initial state at rest: advance ``duration`` [s] with every boundary held
+        in place (no hooks: bodies, wavemakers and damping zones are off) and the fluid
+        velocity damped at ``rate`` [1/s] each step, then zero the fluid velocity and reset
+        the clock to t = 0 (the work counters keep counting). This removes the start-up
+        transient of a lattice that does not fit a sloped or curved wall: without it the
+        fluid at a float's waterline moves at 0.12 m/s 0.1 s after the start (dp = 0.05 m),
+        and the waves it sends out take seconds to die."""
+        hooks, self.hooks = self.hooks, []
+        try:
+            while self.t < duration - 1e-12:
+                dt = self.step()
+                self.particles.vel[:, self.particles.nb:] *= max(0.0, 1.0 - rate * dt)
+        finally:
+            self.hooks = hooks
+        self.particles.vel[:, self.particles.nb:] = 0.0
+        self.t = 0.0
+        with self._threads():
+            self._evaluate()
 
     # -- queries --------------------------------------------------------------------------
 

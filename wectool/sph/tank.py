@@ -11,6 +11,16 @@ The body's fluid load on the quarter is scaled by 1/fraction (fraction = 1/4).
 
 2D (x-z) variants (fraction 1/2, symmetry at x = 0 and x = L) serve fast tests.
 
+Axisymmetric (r-z) radiation tank (:mod:`axisymmetric`, chosen by :mod:`wec` for a hull
+of revolution heaving in calm water): the meridian r in [0, R] of a cylindrical tank
+whose outer wall (a mirror) stands behind a radial damping zone. Its defaults differ from
+the square tank's because a circular wall focuses what it reflects back onto the float:
+with R = 3.6 m and 0.6 m of damping, Case130's heave came out at 43 % of the linear
+prediction (dp = 0.05 m, 10 s); with R = 7.2 m and 2.4 m of damping (0.6 wavelength at
+0.6 Hz) reflections are gone for twice the particles of the small tank, still ~1/50 of
+the quarter domain's work. No bottom damping: the BEM's finite-depth floor reflects, and a
+damping layer under the float drained the flow there (a void formed at its top edge).
+
 The still-water level is z = 0 for the weakly compressible fluid at rest: the fluid lattice
 is filled to the uncompressed height H whose hydrostatic compression (Tait,
 p = rho0*g*(mass above)) gives depth D,  D = 7/(6a)*((1 + a*H)^(6/7) - 1), a = 7g/c0^2,
@@ -25,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SceneError
+from ..hull import AxisymmetricHull
 from .bodies import RigidBody, hull_shape, shape_bounds
 from .damping import DampingZone
 from .generator import Case, layers_for, lattice
@@ -35,6 +46,8 @@ from .settings import Settings
 RADIATION_DEPTH, RADIATION_PLAN = 1.5, 7.2  # [m], the study's tank
 SIDE_DAMPING, BOTTOM_DAMPING = 0.60, 0.20  # [m]
 WAVE_WIDTH, TRANSVERSE_DAMPING = 5.23, 0.40  # [m], the study's wave tank
+# axisymmetric radiation tank: (diameter, side damping, bottom damping) [m]; see the module doc
+AXISYMMETRIC_TANK = (14.4, 2.4, 0.0)
 
 
 @dataclass
@@ -153,29 +166,39 @@ def calm_tank(settings: Settings, depth: float, half_width: float, *, body_shape
     hi = np.array([length + margin, (length + margin) if dim == 3 else 0.0, top + headroom + margin])
     hooks = damping_hooks(s, length, z_f, side_damping, bottom_damping)
     nf, nb = len(w["fluid"]), sum(len(g[0]) for g in case.groups.values())
-    desc = (f"{dim}D calm tank, {'quarter' if dim == 3 else 'half'} domain x{', y' if dim == 3 else ''} "
-            f"in [0, {length:g}] m (symmetry planes), depth {-z_f:.4g} m, dp = {dp:g} m: "
-            f"{nf} fluid + {nb} boundary particles")
+    if s.axisymmetric:
+        domain = f"axisymmetric (r-z) calm tank, r in [0, {length:g}] m (axis and outer wall: mirrors)"
+    else:
+        domain = (f"{dim}D calm tank, {'quarter' if dim == 3 else 'half'} domain x{', y' if dim == 3 else ''} "
+                  f"in [0, {length:g}] m (symmetry planes)")
+    desc = f"{domain}, depth {-z_f:.4g} m, dp = {dp:g} m: {nf} fluid + {nb} boundary particles"
     return Tank(case, s, (lo, hi), symmetry=symmetry, hooks=hooks, bodies=bodies, description=desc)
 
 
 def radiation_tank(device, settings: Settings, *, forces=(), initial_heave: float = 0.0,
-                   depth: float = RADIATION_DEPTH, plan: float = RADIATION_PLAN,
-                   side_damping: float = SIDE_DAMPING, bottom_damping: float = BOTTOM_DAMPING) -> Tank:
-    """The study's radiation tank (quarter domain, see the module doc) with the Device's
-    float at the centre, heave only, raised by ``initial_heave`` [m] at the start, driven by
+                   depth: float = RADIATION_DEPTH, plan: float | None = None,
+                   side_damping: float | None = None, bottom_damping: float | None = None) -> Tank:
+    """The study's radiation tank with the Device's float at the centre (quarter domain, see
+    the module doc; or, with ``settings.axisymmetric``, the r-z meridian of a cylindrical
+    tank of radius plan/2 whose outer wall is a mirror behind the radial damping zone), heave only, raised by ``initial_heave`` [m] at the start, driven by
     ``forces`` (PTO objects with force(t, z, v))."""
-    if settings.dim != 3:
-        raise SceneError("sph.dim", "the radiation tank of an axisymmetric float is 3D (quarter domain)")
+    axi = settings.axisymmetric
+    defaults = AXISYMMETRIC_TANK if axi else (RADIATION_PLAN, SIDE_DAMPING, BOTTOM_DAMPING)
+    plan, side_damping, bottom_damping = (d if v is None else v for v, d in
+                                          zip((plan, side_damping, bottom_damping), defaults))
+    if settings.dim != 3 and not axi:
+        raise SceneError("sph.dim", "the radiation tank is 3D (quarter domain) or axisymmetric (r-z)")
     if device.dofs != ("heave",):
-        raise SceneError("device.dofs", f"{list(device.dofs)}: the quarter-domain radiation tank "
-                         "represents a heave-only float")
+        raise SceneError("device.dofs", f"{list(device.dofs)}: the radiation tank (quarter domain "
+                         "or axisymmetric) represents a heave-only float")
+    if axi and not isinstance(device.hull, AxisymmetricHull):
+        raise SceneError("sph.mode", "an axisymmetric tank needs a hull of revolution; this one is a mesh")
     if plan / 2 <= device.hull.max_radius + side_damping:
         raise SceneError("tank.plan", f"{plan:g} m leaves no undamped water around a float of radius "
                          f"{device.hull.max_radius:g} m")
     offset = (0.0, 0.0, float(initial_heave))
     shape = hull_shape(device.hull, offset)
-    body = RigidBody.from_device(device, "body", offset=offset, forces=forces, fraction=0.25)
+    body = RigidBody.from_device(device, "body", offset=offset, forces=forces, fraction=1.0 if axi else 0.25)
     tank = calm_tank(settings, depth, plan / 2, body_shape=shape, body=body,
                      side_damping=side_damping, bottom_damping=bottom_damping)
     tank.description = f"radiation tank ({device.name}): " + tank.description
@@ -265,13 +288,19 @@ def wave_tank(device, wave, settings: Settings, *, forces=(), fixed: bool = Fals
 
 def damping_hooks(settings: Settings, length: float, z_floor: float, side: float, bottom: float) -> list:
     """Quadratic velocity damping (:class:`damping.DampingZone`) within ``side`` [m] of the
-    outer sides (x = L, and y = L in 3D) and ``bottom`` [m] of the floor."""
+    outer sides (x = L, and y = L in 3D) and ``bottom`` [m] of the floor.
+
+    A side zone damps only the velocity normal to its side (the radiated waves' horizontal
+    orbital velocity, which carries their energy flux): damping the vertical velocity too
+    in a zone that ends on the floor turned the hydrostatic settling of the fluid into a
+    jet along the floor at the zone's edge (0.07 m/s after 0.9 s of still water at dp =
+    0.05 m; 0.004 m/s with the normal component only)."""
     zones = []
     if side > 0:
         for axis in range(2 if settings.dim == 3 else 1):
             origin, normal = np.zeros(3), np.zeros(3)
             origin[axis], normal[axis] = length - side, 1.0
-            zones.append(DampingZone(tuple(origin), tuple(normal), side))
+            zones.append(DampingZone(tuple(origin), tuple(normal), side, factor=tuple(normal)))
     if bottom > 0:
         zones.append(DampingZone((0.0, 0.0, z_floor + bottom), (0.0, 0.0, -1.0), bottom))
     return zones

@@ -1,8 +1,9 @@
 """A scene as an SPH numerical tank: build, run, record, compare with the fast model.
 
 ``run_scene(scene)`` picks the cheapest tank that represents the scene (calm-water
-radiation tank for forced_radiation and free_decay: a quarter domain; the wave tank for
-the wave tests), prints the particle count and a run-time estimate, runs it with the
+radiation tank for forced_radiation and free_decay: axisymmetric r-z when the hull is a
+surface of revolution and the float only heaves, else a 3D quarter domain; the wave tank
+for the wave tests), prints the particle count and a run-time estimate, runs it with the
 scene's force/PTO acting on the float every time step, and writes
 
     <out>/<name>_sph.h5   time series: /time, /body/body/{heave, heave_velocity, position,
@@ -26,11 +27,14 @@ space of its checkpoints are printed, and a run that would not fit in the availa
 memory or disk is refused unless ``allow_large`` (or ``force``). dp must resolve the float (radius >= 2 dp, draft >= dp)
 and, in waves, the wavelength (>= 10 dp).
 
-The [sph] table of the scene (validated here): preset ("quick" | "paper"), dp [m],
-duration [s] (overrides run.duration), coefsound, coefh, alpha, cfl, every [s] (output
-interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
-checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what
-the table leaves out.
+The [sph] table of the scene (validated here): preset ("quick" | "paper"), mode ("auto" |
+"axisymmetric" | "3d"), dp [m], duration [s] (overrides run.duration), settle [s] of
+relaxation at rest before t = 0 (default 1; :meth:`Simulation.settle`), coefsound, coefh,
+alpha, cfl, every [s] (output interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
+checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what the
+table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 3, at most 10 s;
+axisymmetric quick: dp 0.04 m, coefsound 10, coefh 1.0, the whole duration; paper: dp
+0.02 m in 3D, 0.03 m axisymmetric).
 """
 
 from __future__ import annotations
@@ -49,13 +53,22 @@ from ..errors import InstabilityError, SceneError, check_range
 from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
 
-# quick: a radiation case in ~15 min wall on the 2-core machine (unloaded; 10 s simulated,
-# 15 s in waves); paper: the study's dp and duration.
+# quick: each case in ~15 min wall on the 2-core machine (unloaded; at most 10 s simulated
+# in 3D, 15 s in waves; the whole run in the cheap axisymmetric mode); paper: the study's dp.
 PRESETS = {
     "quick": {"dp": 0.10, "coefsound": 3.0, "max_duration": 10.0},
     "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
 }
-KEYS = ("preset", "dp", "duration", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
+# axisymmetric: h/dp = 1.41 (coefh 1.0, DualSPHysics' 2D default): with h/dp = 1.70 the
+# fluid rows next to the floor start sliding (a lattice shear instability) within 1 s of a
+# disturbance; at 1.41 the fluid stays below 0.5 % of sqrt(g*h) (tests/test_sph_axisymmetric.py)
+AXISYMMETRIC_PRESETS = {
+    "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf},
+    "paper": {"dp": 0.03, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf},  # the study's cheapest radiation dp
+}
+SETTLE = 1.0  # [s] of relaxation at rest before t = 0 (Simulation.settle)
+MODES = ("auto", "axisymmetric", "3d")
+KEYS = ("preset", "mode", "dp", "duration", "settle", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
         "checkpoint_every", "checkpoint_wall", "allow_large")
 # Memory of a run: the process (Python, numpy, numba and the loaded kernels: 175 MB peak
 # RSS) plus 754 B per particle, the slope of peak RSS between the radiation tank at dp =
@@ -72,8 +85,10 @@ class SphOptions:
     """The validated [sph] table."""
 
     preset: str
+    axisymmetric: bool
     dp: float
     duration: float
+    settle: float
     coefsound: float
     coefh: float
     alpha: float
@@ -85,8 +100,23 @@ class SphOptions:
     allow_large: bool = False
 
     def settings(self, depth: float) -> Settings:
-        return Settings(dim=3, dp=self.dp, coefsound=self.coefsound, coefh=self.coefh,
-                        alpha=self.alpha, cfl=self.cfl, h_water=depth)
+        return Settings(dim=2 if self.axisymmetric else 3, dp=self.dp, coefsound=self.coefsound,
+                        coefh=self.coefh, alpha=self.alpha, cfl=self.cfl, h_water=depth,
+                        axisymmetric=self.axisymmetric)
+
+
+def axisymmetric_mode(scene, mode: str) -> bool:
+    """Whether the scene runs in the axisymmetric (r-z) mode: ``auto`` picks it whenever
+    the scene is axisymmetric (hull of revolution, heave only, calm water); asking for
+    ``axisymmetric`` when it is not is an error that says why."""
+    from .axisymmetric import why_not
+
+    if mode == "3d":
+        return False
+    reason = why_not(scene)
+    if mode == "axisymmetric" and reason is not None:
+        raise SceneError("sph.mode", f"'axisymmetric' is not possible: {reason}; use mode = 'auto' or '3d'")
+    return reason is None
 
 
 def options(scene) -> SphOptions:
@@ -98,7 +128,11 @@ def options(scene) -> SphOptions:
     preset = raw.get("preset", "quick")
     if preset not in PRESETS:
         raise SceneError("sph.preset", f"{preset!r} is not allowed; one of {', '.join(PRESETS)}")
-    base = PRESETS[preset]
+    mode = raw.get("mode", "auto")
+    if mode not in MODES:
+        raise SceneError("sph.mode", f"{mode!r} is not allowed; one of {', '.join(MODES)}")
+    axi = axisymmetric_mode(scene, mode)
+    base = (AXISYMMETRIC_PRESETS if axi else PRESETS)[preset]
     dp = check_range("sph.dp", raw.get("dp", base["dp"]), 0.002, 0.5)
     longest = base["max_duration"] * (1.5 if scene.waves is not None else 1.0)  # waves must arrive
     duration = raw.get("duration", min(scene.run.duration, longest))
@@ -114,9 +148,10 @@ def options(scene) -> SphOptions:
     check_resolution(scene, dp)
     defaults = Settings()
     return SphOptions(
-        preset=preset, dp=dp, duration=duration,
+        preset=preset, axisymmetric=axi, dp=dp, duration=duration,
+        settle=check_range("sph.settle", raw.get("settle", SETTLE), 0.0, 100.0),
         coefsound=check_range("sph.coefsound", raw.get("coefsound", base["coefsound"]), 1.0, 100.0),
-        coefh=check_range("sph.coefh", raw.get("coefh", defaults.coefh), 0.5, 3.0),
+        coefh=check_range("sph.coefh", raw.get("coefh", base.get("coefh", defaults.coefh)), 0.5, 3.0),
         alpha=check_range("sph.alpha", raw.get("alpha", defaults.alpha), 0.0, 1.0),
         cfl=check_range("sph.cfl", raw.get("cfl", defaults.cfl), 0.0, 1.0, low_open=True),
         every=check_range("sph.every", raw.get("every", 0.02), 0.0, 10.0, low_open=True),
@@ -227,8 +262,9 @@ def check_resources(scene, opts: SphOptions, particles: int, out, force: bool = 
 
 
 def build_tank(scene, opts: SphOptions):
-    """The cheapest tank for a scene: the calm radiation tank (quarter domain) without
-    waves, the wave tank (half domain) with them; the float carries the scene's forces."""
+    """The cheapest tank for a scene: the calm radiation tank without waves (axisymmetric
+    r-z when the scene allows it, else a 3D quarter domain), the wave tank (half domain)
+    with them; the float carries the scene's forces."""
     from .tank import RADIATION_DEPTH, radiation_tank, wave_tank
 
     forces = tuple(f for f in (scene.force, scene.pto) if f is not None)
@@ -458,6 +494,9 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
     if saved is None:
         for name in ("partial", "checkpoint"):
             paths[name].unlink(missing_ok=True)
+        if opts.settle > 0:
+            print(f"{scene.name}: settling {opts.settle:g} s at rest (bodies held, fluid velocity damped)", flush=True)
+            sim.settle(opts.settle)
         rec = Recorder(paths["partial"], sim, tank.bodies, opts.every, attrs)
     else:
         extra = checkpoint.restore(sim, paths["checkpoint"])
