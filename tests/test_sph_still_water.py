@@ -59,6 +59,7 @@ def test_still_water_2d_1m_5s():
 @pytest.mark.slow
 def test_still_water_3d():
     """1 m deep, 0.4 m x 0.2 m tank (walls on all four sides, 25 layers at dp = 4 cm).
-    Measured: pressure within 0.65 %, residual speed 0.45 % of sqrt(g*h), surface flat to
-    0.5 mm; ~20 min at load 3-7 (the boundary-heavy narrow tank makes mDBC the main cost)."""
+    Measured: pressure within 0.65 % (0.98 % one probe above the floor with the linearised
+    Fourtakas term), residual speed 0.45 % of sqrt(g*h), surface flat to 0.5 mm; ~5 min of
+    CPU, 15-20 min at load 3-7 (the boundary-heavy narrow tank makes mDBC the main cost)."""
     check(settle(3, 0.04, 0.4, 1.0, 5.0, width=0.2))
