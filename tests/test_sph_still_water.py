@@ -61,5 +61,8 @@ def test_still_water_3d():
     """1 m deep, 0.4 m x 0.2 m tank (walls on all four sides, 25 layers at dp = 4 cm).
     Measured: pressure within 0.65 % (0.98 % one probe above the floor with the linearised
     Fourtakas term), residual speed 0.45 % of sqrt(g*h), surface flat to 0.5 mm; ~5 min of
-    CPU, 15-20 min at load 3-7 (the boundary-heavy narrow tank makes mDBC the main cost)."""
+    CPU, 15-20 min at load 3-7 (the boundary-heavy narrow tank makes mDBC the main cost).
+    The earlier, shallower check (0.4 x 0.4 x 0.3 m, dp = 3 cm, 10 layers, 3 s) still misses:
+    -3.8 % one dp above the floor, +2.3 % 3 dp below the surface (both probes within 2h of
+    the floor or surface, where the probe's kernel average is one-sided), speed 1.9 %."""
     check(settle(3, 0.04, 0.4, 1.0, 5.0, width=0.2))
