@@ -192,6 +192,8 @@ def _bad_args(tmp_path):
     (tmp_path / "afile").write_text("x")
     (tmp_path / "o_done").mkdir()
     (tmp_path / "o_done" / "good_frequency.h5").write_text("an earlier run")
+    (tmp_path / "o_done" / "waves_gains.png").write_text("an earlier gain study")
+    (tmp_path / "o_done" / "good_hydro.h5").write_text("earlier coefficients")
     (tmp_path / "o_corrupt").mkdir()
     (tmp_path / "o_corrupt" / "tiny_sph.checkpoint.h5").write_text("half written")
     _fake_checkpoint(tmp_path / "o_foreign" / "tiny_sph.checkpoint.h5")
@@ -217,6 +219,10 @@ def _bad_args(tmp_path):
         ("out_is_a_file", ["run", good, "--out", str(tmp_path / "afile")], "--out: "),
         ("existing_output", ["run", good, *h, "--out", str(tmp_path / "o_done")],
          "good_frequency.h5: already exists; pass --overwrite to replace it"),
+        ("existing_gain_study", ["gains", waves, *h, "--out", str(tmp_path / "o_done")],
+         "waves_gains.png: already exists; pass --overwrite to replace it"),
+        ("existing_bem_output", ["bem", good, "--out", str(tmp_path / "o_done")],
+         "good_hydro.h5: already exists; pass --overwrite to replace it"),
         ("resume_non_sph", ["run", good, "--resume", *h, *o], "--resume: only SPH runs keep checkpoints"),
         ("resume_without_checkpoint", ["run", sph, "--resume", *h, *o], "no checkpoint"),
         ("resume_corrupt_checkpoint", ["run", sph, "--resume", *h, "--out", str(tmp_path / "o_corrupt")], "cannot be read"),

@@ -37,3 +37,16 @@ def test_sph_is_unreliable_below_dp(vmap, tmp_path):
 
     with h5py.File(vmap.save(tmp_path / "v.h5"), "r") as f:
         assert f.attrs["dp"] == 0.02 and f["err_linear"].shape == (2, 3)
+
+
+def test_linear_range_is_the_vertical_wall():
+    """The WaveBot's waterplane area is constant from the deck awash (0.2 m freeboard) to
+    the top of the cone (the wall reaches 0.16 m below the waterline)."""
+    from wectool.device import wavebot
+    from wectool.validity import linear_heave_range, linear_validity_warning
+
+    dev = wavebot()
+    lo, hi = linear_heave_range(dev)
+    assert lo == pytest.approx(-0.20, abs=0.004) and hi == pytest.approx(0.16, abs=0.004)
+    assert linear_validity_warning(dev, [-0.1, 0.1]) is None
+    assert "past its validity" in linear_validity_warning(dev, 0.18)

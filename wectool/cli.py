@@ -104,9 +104,7 @@ def check_outputs(scene, out, stem: str, overwrite: bool, resume: bool) -> None:
     --overwrite."""
     if overwrite or resume:
         return
-    for path in (out / f"{scene.name}_{stem}.h5", out / f"{scene.name}_{stem}.png"):
-        if path.exists():
-            raise SceneError(str(path), "already exists; pass --overwrite to replace it (or --out for another folder)")
+    refuse_existing((out / f"{scene.name}_{stem}.h5", out / f"{scene.name}_{stem}.png"), overwrite)
     checkpoint, partial = out / f"{scene.name}_{stem}.checkpoint.h5", out / f"{scene.name}_{stem}.partial.h5"
     if checkpoint.exists():
         raise SceneError(str(checkpoint), "an interrupted run left this file; continue it with --resume, "
@@ -116,6 +114,15 @@ def check_outputs(scene, out, stem: str, overwrite: bool, resume: bool) -> None:
                          "with --overwrite")
 
 
+def refuse_existing(paths, overwrite: bool) -> None:
+    """No output is replaced unless the user asks (--overwrite)."""
+    if overwrite:
+        return
+    for path in paths:
+        if path.exists():
+            raise SceneError(str(path), "already exists; pass --overwrite to replace it (or --out for another folder)")
+
+
 def _cmd_gains(args) -> int:
     from . import plots
     from .model import scene_hydro
@@ -123,6 +130,7 @@ def _cmd_gains(args) -> int:
 
     scene, out = _scene_and_out(args)
     check_grid(args)
+    refuse_existing((out / f"{scene.name}_gains.h5", out / f"{scene.name}_gains.png"), args.overwrite)
     study = scene_gain_study(scene, scene_hydro(scene, args.hydro), args.nk, args.nb, args.k_range, args.b_range)
     out.mkdir(parents=True, exist_ok=True)
     k, b, p = study.best
@@ -156,6 +164,7 @@ def _cmd_bem(args) -> int:
     scene, out = _scene_and_out(args)
     s = scene.bem
     path = Path(args.out) if args.out and args.out.endswith(".h5") else out / f"{scene.name}_hydro.h5"
+    refuse_existing([path] + ([Path(args.bemio)] if args.bemio else []), args.overwrite)
     path.parent.mkdir(parents=True, exist_ok=True)
     with tqdm(total=s.n_freq, desc="bem", unit="freq", disable=args.quiet) as bar:
         hd = bem.solve(scene.device, s.omega, depth=scene.depth, dofs=tuple(scene.device.dofs),
@@ -266,12 +275,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--nb", type=int, default=201, help="grid points in b_pto")
     p.add_argument("--k-range", type=float, nargs=2, metavar=("MIN", "MAX"), help="k_pto range [N/m]")
     p.add_argument("--b-range", type=float, nargs=2, metavar=("MIN", "MAX"), help="b_pto range [N s/m]")
+    p.add_argument("--overwrite", action="store_true", help="replace the files of an earlier gain study")
     p.set_defaults(func=_cmd_gains)
 
     p = sub.add_parser("bem", help="BEM radiation/diffraction for a scene's device and [bem] band -> HDF5")
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="output .h5 file or folder (default: the scene's run.output)")
     p.add_argument("--bemio", metavar="PATH", help="also write the WEC-Sim BEMIO .h5 layout to PATH")
+    p.add_argument("--overwrite", action="store_true", help="replace earlier coefficient files")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_bem)
     return parser

@@ -180,3 +180,37 @@ def scene_validity(scene, correction, amplitudes, frequencies, out, dp: float | 
     png = plots.validity_map(vmap, out / f"{scene.name}_validity.png",
                              f"{scene.device.name}, depth {depth:g} m: Cd = {getattr(correction, 'cd', 0.0):.3g}")
     return vmap, [h5, png]
+
+
+def linear_heave_range(device, tol: float = 0.01, step: float = 0.002) -> tuple[float, float]:
+    """Heave offsets (z_lo, z_hi) [m] around the design draft over which the waterplane area
+    stays within ``tol`` of its design value: where the linear (constant-stiffness) model
+    holds. The WaveBot's vertical wall gives (-0.2, 0.16): deck awash below, cone above."""
+    a0 = device.hull.waterplane_area(0.0)
+    limits = []
+    for sign in (-1.0, 1.0):
+        z = 0.0
+        while abs(z) < device.hull.draft + 1.0:
+            nxt = z + sign * step
+            try:
+                a = device.hull.waterplane_area(nxt)
+            except Exception:  # noqa: BLE001 - a hull out of the water has no waterplane
+                break
+            if abs(a / a0 - 1.0) > tol:
+                break
+            z = nxt
+        limits.append(z)
+    return limits[0], limits[1]
+
+
+def linear_validity_warning(device, heave) -> str | None:
+    """A warning when a linear-model heave record (or amplitude) [m] leaves
+    :func:`linear_heave_range`; None while it stays inside."""
+    z = np.atleast_1d(np.asarray(heave, float))
+    lo, hi = linear_heave_range(device)
+    if z.min() >= lo and z.max() <= hi:
+        return None
+    return (f"warning: the heave reaches [{z.min():.3g}, {z.max():.3g}] m, outside [{lo:.3g}, {hi:.3g}] m "
+            "where the waterplane area is constant; the linear model is past its validity there "
+            "(use SPH, or wectool.timedomain.Cummins with nonlinear_hydrostatics=True)")
+
