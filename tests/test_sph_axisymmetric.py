@@ -6,6 +6,7 @@ and the scene rules (axisymmetric only for a hull of revolution heaving in calm 
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -102,3 +103,101 @@ def test_bad_mode_is_refused():
         wec.options(_scene(sph={"mode": "wedge"}))
     with pytest.raises(SceneError, match="sph.axisymmetric"):
         Settings(dim=3, axisymmetric=True)
+
+
+def _scene_run(tmp_path, name, **tables):
+    """Run a WaveBot calm-water scene through wectool.sph.wec.run_scene; returns the series."""
+    raw = {"scene": {"name": name, "test": "forced_radiation", "method": "sph"},
+           "device": {"preset": "wavebot"}, "tank": {"depth": 1.5},
+           "force": {"signal": "monochromatic", "amplitude": 800.0, "frequency": 0.6},
+           "run": {"duration": 26.0, "dt": 0.01}}
+    for table, values in tables.items():
+        if values is None:
+            raw.pop(table, None)
+        else:
+            raw.setdefault(table, {}).update(values)
+    wec.run_scene(scene_from_dict(raw), tmp_path, progress=False)
+    return wec.read_series(tmp_path / f"{name}_sph.h5")
+
+
+def test_float_released_at_design_draft_stays(tmp_path):
+    """Buoyancy: the WaveBot released at rest at its design draft (free in heave, no force)
+    stays there: mean heave drift below dp/2 over 5 s."""
+    dp = 0.08
+    s = _scene_run(tmp_path, "rest", force={"amplitude": 0.0}, run={"duration": 5.0},
+                   sph={"dp": dp, "every": 0.05})
+    assert abs(s["heave"].mean()) < dp / 2, s["heave"].mean()
+    assert np.abs(s["heave"]).max() < dp, np.abs(s["heave"]).max()
+
+
+@pytest.mark.slow
+def test_free_decay_period_matches_linear_model(tmp_path):
+    """Released 0.05 m high, the float's decay period is within 5 % of the linear model's
+    (Cummins with the BEM coefficients, the same crossing analysis)."""
+    from wectool.model import scene_hydro
+    from wectool.sph.wec import fast_prediction
+
+    raw = {"scene": {"name": "decay", "test": "free_decay", "method": "sph"}, "device": {"preset": "wavebot"},
+           "tank": {"depth": 1.5}, "run": {"duration": 8.0, "dt": 0.005, "initial_heave": 0.05},
+           "sph": {"dp": 0.05, "every": 0.005}}
+    scene = scene_from_dict(raw)
+    wec.run_scene(scene, tmp_path, progress=False)
+    s = wec.read_series(tmp_path / "decay_sph.h5")
+    fast = fast_prediction(scene, s["time"], scene_hydro(scene))
+
+    def period(t, z):
+        """First full period: the 1st to the 3rd crossing of the final level. The decay is
+        fast (radiation damping): after that the motion is below dp/5 and the SPH
+        fluid's noise moves the later crossings."""
+        z = z - z[t > 6.0].mean()
+        i = np.flatnonzero((z[:-1] > 0) != (z[1:] > 0))[:3]
+        tc = t[i] - z[i] * (t[i + 1] - t[i]) / (z[i + 1] - z[i])
+        return tc[2] - tc[0]
+
+    t_sph, t_lin = period(s["time"], s["heave"]), period(fast.t, fast.z)
+    print(f"free decay period: SPH {t_sph:.3f} s, linear {t_lin:.3f} s")
+    assert abs(t_sph / t_lin - 1.0) < 0.05
+
+
+@pytest.mark.slow
+def test_small_amplitude_against_linear_model(tmp_path):
+    """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
+    d1 >= 0.95 (the linear regime, where viscosity is negligible)."""
+    s = _scene_run(tmp_path, "small", force={"amplitude": 100.0}, sph={"dp": 0.05})
+    d1 = s["attrs"]["d1_z"]
+    print(f"100 N: d1_z = {d1:.3f}, amplitude SPH {s['attrs']['amplitude_z_sph']:.4f} m, "
+          f"linear {s['attrs']['amplitude_z_fast']:.4f} m")
+    assert d1 >= 0.95
+
+
+@pytest.mark.slow
+def test_against_3d_quarter_domain():
+    """Case130 in the same tank (14.4 m across, 2.4 m of side damping, no bottom damping) at
+    the same dp, axisymmetric against the 3D quarter domain: heave z and v with d1 >= 0.98,
+    force amplitude within 3 %."""
+    from wectool.metrics import harmonic_fit, index_of_agreement
+    from wectool.scene import load_scene
+    from wectool.sph.tank import radiation_tank
+
+    scene = load_scene(Path(__file__).resolve().parents[1] / "examples" / "case130_radiation.toml")
+    dp, duration = 0.15, 6.0
+    records = {}
+    for name, s in (("axi", Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=1.0, h_water=1.5)),
+                    ("3d", Settings(dim=3, dp=dp, coefsound=10.0, coefh=1.0, h_water=1.5))):
+        tank = radiation_tank(scene.device, s, forces=(scene.force,), plan=14.4, side_damping=2.4, bottom_damping=0.0)
+        sim = tank.simulation()
+        sim.settle(1.0)
+        body, rows = tank.bodies[0], []
+        while sim.t < duration:
+            sim.step()
+            if sim.steps % 5 == 0:
+                rows.append((sim.t, body.heave, body.heave_velocity, body.fluid_force[2] / body.fraction))
+        records[name] = np.array(rows).T
+    t = np.arange(0.5, duration - 0.1, 0.01)
+    a, b = ({k: np.interp(t, r[0], r[i]) for i, k in enumerate("tzvf") if k != "t"} for r in records.values())
+    d1_z, d1_v = index_of_agreement(a["z"], b["z"]), index_of_agreement(a["v"], b["v"])
+    late = t > duration / 2
+    fa, fb = (abs(harmonic_fit(t[late], r["f"][late], 0.6)) for r in (a, b))
+    print(f"axisymmetric vs 3D quarter (dp {dp} m): d1_z = {d1_z:.3f}, d1_v = {d1_v:.3f}, force {fa:.0f} vs {fb:.0f} N")
+    assert d1_z >= 0.98 and d1_v >= 0.98
+    assert abs(fa / fb - 1.0) < 0.03
