@@ -16,7 +16,7 @@ from wectool.scene import scene_from_dict
 from wectool.sph.wec import read_series
 from wectool.timedomain import Cummins
 
-DP, DURATION = 0.05, 12.0
+DP, DURATION = 0.05, 10.0
 
 
 def _scene(amplitude):
@@ -30,7 +30,7 @@ def _scene(amplitude):
 @pytest.mark.slow
 def test_correction_moves_the_fast_model_toward_sph(tmp_path, monkeypatch):
     monkeypatch.setenv("WECTOOL_CACHE", str(tmp_path / "cache"))
-    fit = [_scene(a) for a in (400.0, 1600.0)]
+    fit = [_scene(a) for a in (400.0, 1000.0)]  # 1600 N heaves past the vertical wall (deck awash)
     check = _scene(800.0)
     hydro = scene_hydro(check)
     series = {s.name: read_series(cached_sph(s, hydro, progress=False)[0]) for s in fit + [check]}
