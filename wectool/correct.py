@@ -41,14 +41,9 @@ def _values(table: dict, key: str, default: float, low: float, high: float) -> l
 def correction_scenes(scene) -> list:
     """The SPH scenes that the [correction] table of ``scene`` asks for."""
     from .control import MonochromaticForce, MultisineForce
-    from .scene import scene_from_dict
+    from .scene import check_table, scene_from_dict
 
-    table = scene.raw.get("correction", {})
-    if not isinstance(table, dict):
-        raise SceneError("[correction]", "must be a table")
-    unknown = sorted(set(table) - set(KEYS))
-    if unknown:
-        raise SceneError(f"correction.{unknown[0]}", f"unknown key; allowed keys are {', '.join(KEYS)}")
+    table = check_table("correction", scene.raw.get("correction", {}), KEYS)
     if scene.test != "forced_radiation":
         raise SceneError("scene.test", f"{scene.test!r}; a correction is fitted to forced_radiation runs")
     f = scene.force

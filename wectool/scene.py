@@ -87,16 +87,21 @@ class Scene:
     description: str = ""
 
 
+def check_table(name: str, data, allowed) -> dict:
+    """``data`` as the TOML table ``[name]``: a table with only the ``allowed`` keys."""
+    if not isinstance(data, dict):
+        raise SceneError(f"[{name}]", f"must be a table, got {type(data).__name__}")
+    unknown = sorted(set(data) - set(allowed))
+    if unknown:
+        raise SceneError(f"{name}.{unknown[0]}", f"unknown key; allowed keys are {', '.join(allowed)}")
+    return data
+
+
 class _Table:
     """Typed, checked access to one TOML table; reports unknown keys."""
 
     def __init__(self, name: str, data, allowed: tuple):
-        if not isinstance(data, dict):
-            raise SceneError(f"[{name}]", f"must be a table, got {type(data).__name__}")
-        self.name, self.data = name, data
-        unknown = sorted(set(data) - set(allowed))
-        if unknown:
-            raise SceneError(f"{name}.{unknown[0]}", f"unknown key; allowed keys are {', '.join(allowed)}")
+        self.name, self.data = name, check_table(name, data, allowed)
 
     def has(self, key):
         return key in self.data

@@ -49,12 +49,9 @@ class StudyOptions:
 
 
 def study_options(scene) -> StudyOptions:
-    raw = scene.raw.get("study", {})
-    if not isinstance(raw, dict):
-        raise SceneError("[study]", "must be a table")
-    unknown = sorted(set(raw) - set(KEYS))
-    if unknown:
-        raise SceneError(f"study.{unknown[0]}", f"unknown key; allowed keys are {', '.join(KEYS)}")
+    from .scene import check_table
+
+    raw = check_table("study", scene.raw.get("study", {}), KEYS)
     base = scene.path.parent if scene.path else Path(".")
     opts = StudyOptions(radiation=base / str(raw.get("radiation", "case130_radiation.toml")))
     if "sph_dp" in raw:

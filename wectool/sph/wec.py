@@ -121,10 +121,9 @@ def axisymmetric_mode(scene, mode: str) -> bool:
 
 def options(scene) -> SphOptions:
     """Validate ``scene.sph`` (unknown keys, ranges) and fill it from its preset."""
-    raw = dict(scene.sph)
-    unknown = sorted(set(raw) - set(KEYS))
-    if unknown:
-        raise SceneError(f"sph.{unknown[0]}", f"unknown key; allowed keys are {', '.join(KEYS)}")
+    from ..scene import check_table
+
+    raw = dict(check_table("sph", scene.sph, KEYS))
     preset = raw.get("preset", "quick")
     if preset not in PRESETS:
         raise SceneError("sph.preset", f"{preset!r} is not allowed; one of {', '.join(PRESETS)}")
