@@ -67,9 +67,9 @@ def meridian_weights(src, pos, r0, r_min, w):
         w[k] = r0[i] / max(abs(pos[0, i]), r_min)
 
 
-def ring_masses(particles) -> np.ndarray:
-    """Mass of each particle's ring, 2*pi*r0*m [kg]."""
-    return 2.0 * math.pi * particles.r0 * particles.mass
+def ring_masses(particles, stop: int | None = None) -> np.ndarray:
+    """Mass of each particle's ring, 2*pi*r0*m [kg] (of the first ``stop`` particles)."""
+    return 2.0 * math.pi * particles.r0[:stop] * particles.mass
 
 
 def why_not(scene) -> str | None:

@@ -162,7 +162,7 @@ class Simulation:
         g = p.group[: p.nb]
         ng = len(self.group_ids) + 1
         if self.settings.axisymmetric:
-            m = ring_masses(p)[: p.nb]
+            m = ring_masses(p, p.nb)  # boundary particles only: every evaluation
             f = np.stack([np.zeros(ng)] + [np.bincount(g, weights=m * self.ace[d, : p.nb], minlength=ng)
                                            for d in (1, 2)])
             return {name: f[:, k] for name, k in self.group_ids.items()}
