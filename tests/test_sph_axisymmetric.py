@@ -1,4 +1,5 @@
-"""Axisymmetric (r-z) SPH mode: the axis at rest, Archimedes, mass, and the mode choice.
+"""Axisymmetric (r-z) SPH mode: the axis at rest, Archimedes, mass, the continuity rate
+at the axis, and the mode choice.
 
 References: hydrostatics (a fixed float in still water feels rho*g*V_submerged, V from the
 hull's exact frustum integrals; the fluid stays at rest), the ring masses' conservation,
@@ -69,6 +70,38 @@ def test_archimedes(still_run):
 def test_ring_mass_conserved(still_run):
     _, sim, mass0, _, _, _ = still_run
     assert ring_masses(sim.particles).sum() == mass0
+
+
+@pytest.mark.parametrize("r_over_dp", [0.05, 0.25, 0.5, 1.5])
+def test_continuity_near_the_axis(r_over_dp):
+    """The continuity rate of a particle at radius r in the linear field u = a*r, w = b*z is
+    -rho*div v, div v = (1/r) d(r u)/dr + dw/dz = 2a + b: within 2 % on the lattice (r =
+    1.5 dp), within 20 % for one particle moved from dp/2 towards the axis, into r < r_min =
+    dp/2 (measured: 0.864, 0.936, 0.992, 0.992 of it at r/dp = 0.05, 0.25, 0.5, 1.5; the
+    lattice it left is no longer regular). The plain r-weighted divergence gave r/r_min of it
+    there (0.097 and 0.492): on the axis a particle neither compressed nor expanded, and under
+    the heaving float one was sucked into the hull, the start of the Case130 dp = 0.03 m
+    axis jet (see :mod:`wectool.sph.axisymmetric`)."""
+    from wectool.sph.generator import Case, lattice
+    from wectool.sph.runner import Simulation
+
+    dp, a, b = 0.05, 1.0, 0.5
+    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=1.0, h_water=0.5, delta=0.0)
+    pts = lattice((0.0, 0.0, -0.5), (0.5, 0.0, 0.0), dp, 2)
+    k = int(np.argmin(np.hypot(pts[:, 0] - 0.5 * dp, pts[:, 2] + 0.25)))  # a first-column particle
+    if r_over_dp < 1.0:
+        pts[k, 0] = r_over_dp * dp
+    else:
+        k = int(np.argmin(np.hypot(pts[:, 0] - r_over_dp * dp, pts[:, 2] + 0.25)))
+    vel = np.zeros_like(pts)
+    vel[:, 0], vel[:, 2] = a * pts[:, 0], b * pts[:, 2]
+    case = Case(dim=2, dp=dp)
+    case.add_fluid(pts, velocity=vel)
+    sim = Simulation(case, s)
+    p = sim.particles
+    i = int(np.flatnonzero(np.isclose(p.pos[0], pts[k, 0]) & np.isclose(p.pos[2], pts[k, 2]))[0])
+    rate = -sim.drho[i] / p.rho[i]
+    assert abs(rate / (2 * a + b) - 1.0) < (0.2 if r_over_dp < 1.0 else 0.02), (rate, 2 * a + b)
 
 
 def _scene(**extra):

@@ -29,14 +29,16 @@ In cylindrical coordinates
 The momentum equation keeps the planar SPH gradient of :mod:`physics` (its p_a + p_b form
 is insensitive to the large hydrostatic background pressure; a hoop force p/r would have
 to cancel it to a fraction of a percent near the axis), with neighbour masses m*w_b.
-Continuity takes the divergence that is compatible with that gradient, i.e. the one for
-which the pressure work of the two exactly balances the internal energy change:
+Continuity takes the divergence that is compatible with that gradient between real
+particles (the pressure work of the two balances the internal energy change):
 
-    div_a v = sum_b A_b ((r_b/r_a)*v_b - v_a).grad_a W_ab       (r_b signed: mirror images
-                                                                  have r < 0)
+    div_a v = (1/r_a) sum_b A_b (r_b*v_b - r_a*v_a).grad_a W_ab   (r_b signed: mirror
+                                                                    images have r < 0)
 
-(the sum of r_b*v_b over a complete kernel is grad(r*v) to first order). The naive
-alternative, the planar divergence plus a separate hoop term -rho*u_r/r, is not
+(the sum of r_b*v_b over a complete kernel is grad(r*v) to first order; r_a >= r_min,
+see below; the pairs with mirror images, within 2h of the axis, do not balance exactly:
+the compatible partner of signed r_b would be a gradient of the odd extension of p). The
+naive alternative, the planar divergence plus a separate hoop term -rho*u_r/r, is not
 compatible: tried here, it let the square lattice's settling noise grow into a jet on the
 axis within 3 s of still water. The hoop parts of the artificial viscosity and of the
 delta-SPH diffusion (both numerical regularisations, O(h)) are left out. The fluid force
@@ -46,8 +48,39 @@ force, its radial components cancel around each ring.
 Near the axis. The divergence divides by r_a, so it amplifies the particles' noise where
 r_a is small; weights and divergence use r >= r_min = dp/2, the radius of the first
 column of particles. With dp/4 particles that wandered towards the axis opened a void
-under the heaving float (Case130, dp = 0.05 m, at 6-8 s); with dp/2 the 26 s run is
-clean (tests/test_sph_axisymmetric.py checks the axis at rest).
+under the heaving float (Case130, dp = 0.05 m, at 6-8 s). But inside r_min the clipped
+divergence is wrong. The earlier form, sum_b A_b ((r_b/r~_a) v_b - v_a).grad W
+with r~_a = max(r_a, r_min), is there (r_a/r_min) div v + (1 - r_a/r_min) v_a.sum_b A_b
+grad W: on the axis it loses the divergence (the even field r*u and the odd r*w have no
+gradient at r = 0, while (1/r) d(r u)/dr -> 2 du/dr) and keeps a term in the particle's own
+velocity that a uniform translation does not cancel where the kernel sum is uneven (at a
+wall). Case130 at dp = 0.03 m (26 s run, 2.2e-4 s steps)
+blew up at 6.18 s with a jet on the axis under the float; traced back from saved states,
+it began at 5.22 s with one first-column particle at r = 0.0004 m, 3 cm under the float's
+bottom: it rose towards the bottom at up to 600 m/s^2 while its density fell from 998.5 to
+988 kg/m^3 (-17 kPa, suction), went through the hull's boundary layers at 4.9 m/s and out
+inside the hull at 7 m/s; the disturbed axis then gathered rings from r0 = 0.1-0.17 m at r
+= 0.01-0.05 m (w = r0/r up to 7) and the density collapsed at 6.18 s. So below r_min the
+divergence is blended with its on-axis limit, the planar SPH estimate of 2 du/dr + dw/dz:
+
+    div_a v = (1/r~_a) sum_b A_b (r_b v_b - r_a v_a).grad W
+              + (1 - r_a/r~_a) sum_b A_b (2 (u_b - u_a) d/dr + (w_b - w_a) d/dz) W,
+    r~_a = max(r_a, r_min)
+
+exact in the limit r_a -> 0, the old form beyond r_min, continuous at r_min, and
+Galilean invariant. A particle moved from dp/2 to 0.05 dp in a lattice now sees 0.86 of
+the divergence of u = a r, w = b z (before: 0.10; tests/test_sph_axisymmetric.py).
+Measured on Case130 at dp = 0.03 m from the state at 3 s: the near-axis (r < 2h) fluid
+stays at 0.2-0.4 m/s through 6.6 s, the float moving at up to 0.39 m/s (before: 1-8 m/s
+from 5.1 s, and the blow-up). Tried and not kept: resetting r0 to r at 6.0 s (not mass
+conserving; a diagnostic) passed 6.18 s but the axis stayed at 1 m/s and w was back at 2.5
+within 0.3 s; a conservative exchange of ring mass between fluid neighbours diffusing w
+(diffusivity delta*h*c0) blew up earlier, at 4.16 s, through the float's bottom and the
+floor on the axis: the heavy rings are a consequence, not the cause; the difference form
+alone (no blend), from the already disturbed state at 5.0 s, still had 4 m/s on the axis at
+5.3 s (it makes a particle on the axis incompressible). Rings still drift inwards (w up to
+2.2 near the axis at 6 s): fixed ring masses and isotropic particles cannot follow a ring
+that is stretched along the axis; this is left as it is.
 """
 
 from __future__ import annotations

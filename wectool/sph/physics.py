@@ -107,9 +107,9 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
 
     Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): particle k weighs m*nw[k], its
     mass per unit meridian area, in the sums of its partners, and continuity takes the
-    cylindrical divergence (1/r_a) div(r v): v_b is replaced by (x_b/x_a)*v_b (x_a >=
-    cst[RMIN], x_b as seen by a: a halo's reaction uses the image of a) in the continuity
-    sum (not in the viscosity).
+    cylindrical divergence (1/r~_a) sum (r_a v_a - r_b v_b).gradW (r~ = max(r, cst[RMIN]),
+    x_b as seen by a: a halo's reaction uses the image of a), blended below r_min with its
+    on-axis limit 2 du/dr + dw/dz by the weight 1 - r_a/r~_a (not in the viscosity).
 
     Writes ace (3, n) [m/s^2, no gravity], drho (n,) [kg/m^3/s], viscmax (n,) = max |mu_ab|
     [m/s] for the viscous time-step limit and nfluid (n,) = fluid neighbours within 2h.
@@ -135,6 +135,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
         ki = rho0 * invri
         ki = ki * ki * ki * ki * ki  # k_a = (rho0/rho_a)^5
         inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
+        ta = xi * inv_xi  # r_a/max(r_a, r_min): 1 beyond r_min
         ix, iy, iz = cell_of(xi, yi, zi, lo, inv, ncx, ncy, ncz)
         ax = ay = az = dr = vmax = 0.0
         cnt = 0
@@ -166,12 +167,17 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
                             vmax = max(vmax, -h * mu)
                         coef *= f
                         ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
-                        if axi:  # cylindrical divergence: v_b -> (x_b/x_a) v_b, and back
+                        if axi:  # cylindrical divergence (see axisymmetric), for a and for b
+                            lim = 2.0 * (ui - nvel[0, j]) * dx + (wi - nvel[2, j]) * dz
                             sb = npos[0, j] * inv_xi
-                            ci = (ui - sb * nvel[0, j]) * dx + (wi - sb * nvel[2, j]) * dz
+                            ci = (ta * ui - sb * nvel[0, j]) * dx + (ta * wi - sb * nvel[2, j]) * dz \
+                                + (1.0 - ta) * lim
                             xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]
-                            sa = xa / max(pos[0, src[j]], rmin)
-                            ck = (sa * ui - nvel[0, j]) * dx + (sa * wi - nvel[2, j]) * dz
+                            rb = pos[0, src[j]]
+                            inv_rb = 1.0 / max(rb, rmin)
+                            sa, tb = xa * inv_rb, rb * inv_rb
+                            ck = (sa * ui - tb * nvel[0, j]) * dx + (sa * wi - tb * nvel[2, j]) * dz \
+                                + (1.0 - tb) * lim
                         ddiff = 0.0
                         if fluid:
                             cnt += 1
