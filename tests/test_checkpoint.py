@@ -131,15 +131,19 @@ def _start_and_signal(tmp_path, out, sig, after_t: float):
     """Start a run, send ``sig`` once a checkpoint past ``after_t`` exists, wait for it."""
     proc = subprocess.Popen(_wectool(tmp_path, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     ckpt = tmp_path / out / "tiny_sph.checkpoint.h5"
-    deadline = time.monotonic() + 120
-    while proc.poll() is None and time.monotonic() < deadline:
+    deadline = time.monotonic() + 600  # generous: a loaded machine compiles and runs slowly
+    ready = False
+    while not ready and proc.poll() is None and time.monotonic() < deadline:
         try:
-            if ckpt.is_file() and checkpoint.load(ckpt, full=False)["t"] >= after_t:
-                break
+            ready = ckpt.is_file() and checkpoint.load(ckpt, full=False)["t"] >= after_t
         except SceneError:  # being replaced just now
             pass
         time.sleep(0.02)
-    assert proc.poll() is None, "the run finished before it could be interrupted"
+    if not ready:
+        proc.kill()
+        _, err = proc.communicate()
+        raise AssertionError(f"no checkpoint past t = {after_t} s before the run ended or the deadline "
+                             f"(exit {proc.returncode}): {err[-500:]}")
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     return proc.returncode, err
