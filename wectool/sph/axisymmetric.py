@@ -72,15 +72,26 @@ Galilean invariant. A particle moved from dp/2 to 0.05 dp in a lattice now sees 
 the divergence of u = a r, w = b z (before: 0.10; tests/test_sph_axisymmetric.py).
 Measured on Case130 at dp = 0.03 m from the state at 3 s: the near-axis (r < 2h) fluid
 stays at 0.2-0.4 m/s through 6.6 s, the float moving at up to 0.39 m/s (before: 1-8 m/s
-from 5.1 s, and the blow-up). Tried and not kept: resetting r0 to r at 6.0 s (not mass
-conserving; a diagnostic) passed 6.18 s but the axis stayed at 1 m/s and w was back at 2.5
+from 5.1 s, and the blow-up); the full run now goes on to 13.56 s.
+
+Not solved: rings drift towards the axis under the float. Fixed ring masses and isotropic
+particles cannot follow a ring that is stretched along the axis, so the column under the
+float (r < 0.12 m) fills with heavy rings: w = r0/r up to 2.3 at 7 s and 2-5 at 13.5 s,
+rings from r0 = 0.1-0.3 m at r = 0.02-0.11 m (40 particles there instead of 64 at 7 s).
+A heavy ring pushes its light neighbours w times harder than they push back; fluid is
+pressed into the float's bottom on the axis (from 7.2 s) and gets inside the hull, and at
+13.56 s the density reaches 1225 kg/m^3 there. Tried and not kept (each from a state of
+that run, 1 thread): resetting r0 to r (at 6.0 s with the earlier divergence; not mass
+conserving, a diagnostic) passed 6.18 s, but the axis stayed at 1 m/s and w was back at 2.5
 within 0.3 s; a conservative exchange of ring mass between fluid neighbours diffusing w
-(diffusivity delta*h*c0) blew up earlier, at 4.16 s, through the float's bottom and the
-floor on the axis: the heavy rings are a consequence, not the cause; the difference form
-alone (no blend), from the already disturbed state at 5.0 s, still had 4 m/s on the axis at
-5.3 s (it makes a particle on the axis incompressible). Rings still drift inwards (w up to
-2.2 near the axis at 6 s): fixed ring masses and isotropic particles cannot follow a ring
-that is stretched along the axis; this is left as it is.
+(diffusivity delta*h*c0*(h/r)^2, exact to round-off: 4e-13 of the mass in 0.8 s), from 8 s:
+w fell from 2.1 to 1.1 within 0.1 s, but the sudden change of the meridian areas stirred
+the axis to 1.4-1.6 m/s and a particle went through the floor on the axis at 8.85 s; a hoop
+term -nu*u/r^2 with the artificial viscosity's nu = alpha*h*c0/8, from 4 s to 7.1 s: the
+heavy rings grew as without it (12 with w > 1.5 at 7 s, 13 without); the difference form
+without the blend (from the disturbed state at 5.0 s) still had 4 m/s on the axis at 5.3 s
+(it makes a particle on the axis incompressible). With the earlier divergence dp = 0.05 and
+0.04 m runs of Case130 stayed stable for 26 s.
 """
 
 from __future__ import annotations
