@@ -32,7 +32,7 @@ The [sph] table of the scene (validated here): preset ("quick" | "paper"), mode 
 relaxation at rest before t = 0 (default 1; :meth:`Simulation.settle`), coefsound, coefh,
 alpha, cfl, every [s] (output interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
 checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what the
-table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 3, at most 10 s;
+table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s;
 axisymmetric quick: dp 0.04 m, coefsound 10, coefh 1.0, the whole duration; paper: dp
 0.02 m in 3D, 0.03 m axisymmetric).
 """
@@ -53,10 +53,14 @@ from ..errors import InstabilityError, SceneError, check_range
 from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
 
-# quick: each case in ~15 min wall on the 2-core machine (unloaded; at most 10 s simulated
-# in 3D, 15 s in waves; the whole run in the cheap axisymmetric mode); paper: the study's dp.
+# quick: coarse (at most 10 s simulated in 3D, 15 s in waves; the whole run in the cheap
+# axisymmetric mode); paper: the study's dp. 3D quick uses coefsound 6 and h/dp = 1.73
+# (coefh 1.0): with coefsound 3 the water is compressed 8.5 % at the floor of the 2 m wave
+# tank and its bottom rows sank into the floor near the paddle and under the float until
+# the run blew up at t = 1.48 s (Case149, density 794 kg/m^3); coefh 1.0 halves the cost
+# of a step against 1.2 (neighbours) and did not change that.
 PRESETS = {
-    "quick": {"dp": 0.10, "coefsound": 3.0, "max_duration": 10.0},
+    "quick": {"dp": 0.10, "coefsound": 6.0, "coefh": 1.0, "max_duration": 10.0},
     "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
 }
 # axisymmetric: h/dp = 1.41 (coefh 1.0, DualSPHysics' 2D default): with h/dp = 1.70 the
