@@ -218,11 +218,11 @@ def decay_period(t, z) -> float:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="quick preset (dp = 0.1 m, coefsound 3), measured once: the first swing "
+@pytest.mark.xfail(reason="3D quarter domain, dp = 0.1 m, coefsound 3 (the 3D quick preset until 2026-12-15), measured once: the first swing "
                    "(0.05 m -> -0.016 m at 0.8 s) matches the BEM period 1.60 s, then the motion is "
                    "damped out and irregular; zero-crossing period 2.22 s (+39 %)", strict=False)
 def test_wavebot_free_decay_period():
-    """Released 0.05 m high at the quick preset: period within 5 % of the linear natural
+    """Released 0.05 m high (3D, dp = 0.1 m, coefsound 3): period within 5 % of the linear natural
     period with A from the project's BEM at depth 1.5 m."""
     from wectool.cache import cached_bem
 
