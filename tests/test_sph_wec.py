@@ -99,6 +99,22 @@ def test_case130_quick_against_linear_model(tmp_path):
     assert attrs["d1_z"] > 0.8 and attrs["d1_v"] > 0.8
 
 
+@pytest.mark.slow
+def test_case004_quick_force_against_bem_excitation(tmp_path):
+    """Case004 (float held fixed in regular waves H = 0.09 m, T = 1.54 s) in the 3D wave
+    tank at the quick preset: the vertical wave force's first harmonic within 15 % of the
+    BEM excitation force (the study: d1 = 0.89 against experiment at dp = 3 cm)."""
+    scene = wectool.load_scene(EXAMPLES / "case004_fixed.toml")
+    h5, _ = run_scene(scene, tmp_path, progress=False)
+    attrs = read_series(h5)["attrs"]
+    paper = json.loads(REFERENCE.read_text())["static_case004_mask1"]["runs"][0]
+    print(f"quick: force amplitude SPH {attrs['amplitude_force_sph']:.0f} N, BEM {attrs['amplitude_force_fast']:.0f} N, "
+          f"d1 = {attrs['d1_force']:.3f}, wall {attrs['wall_s']:.0f} s, {attrs['particles']} particles, "
+          f"{attrs['steps']} steps; paper dp = 3 cm: {paper['particles']:.3g} particles, {paper['steps']:.3g} steps, "
+          f"{paper['runtime_h']} h (GPU)")
+    assert attrs["amplitude_force_sph"] == pytest.approx(attrs["amplitude_force_fast"], rel=0.15)
+
+
 def test_wave_tank_layout_follows_the_study():
     """Float one wavelength from the paddle, phase referenced at the float, half domain with
     mirror planes at y = 0 and y = width/2, transverse strip and beach damping."""
