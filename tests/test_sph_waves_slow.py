@@ -14,6 +14,8 @@ Measured (two-probe incident height one wavelength from the paddle, dp in m):
                       fails the 5 % height check); dp 0.045 -> 0.1046 (-4.9 %) at 6.2-10.9 s
   H = 0.09, T = 1.54 at the default dp 0.040 (this test, t_end 18.3 s, 12976 particles,
                       60055 steps, 879 s wall at load 1-5): 0.0867 (-3.7 %), Kr 1.5 %: passes.
+  H = 0.11, T = 1.58 at the default dp 0.040 (this test, t_end 18.7 s, 13437 particles,
+                      61385 steps, 536 s wall at load ~2): 0.1051 (-4.5 %), Kr 1.4 %: passes.
 The deficit shrinks slowly with dp (H/dp = 1.4-2.25).
 """
 
