@@ -451,10 +451,8 @@ def run_scene(scene, out, hydro=None) -> list:
                       list(zip(np.atleast_1d(res.omega), np.atleast_1d(res.z), np.atleast_1d(res.v),
                                np.atleast_1d(res.f_pto)))[:3])
           + f"; mean absorbed power {float(np.sum(res.power)):.4g} W; stable: {res.stable}")
-    from .validity import linear_validity_warning
+    from .validity import report_linear_validity
 
     amplitude = float(np.sum(np.abs(np.atleast_1d(res.z))))
-    warning = linear_validity_warning(scene.device, [-amplitude, amplitude])
-    if warning:
-        print(f"{scene.name}: {warning}")
+    report_linear_validity(scene, [-amplitude, amplitude])
     return [h5, png]

@@ -763,9 +763,7 @@ def run_scene(scene, out, hydro=None) -> list:
     pto = (f", max |F_pto| = {np.max(np.abs(ts.f_pto)):.4g} N, mean absorbed power over the second half "
            f"{ts.mean_power(r.duration / 2):.4g} W") if scene.pto is not None else ""
     print(f"{scene.name}: {len(ts.t) - 1} steps of {r.dt:g} s; max |z| = {np.max(np.abs(ts.z)):.4g} m{pto}")
-    from .validity import linear_validity_warning
+    from .validity import report_linear_validity
 
-    warning = linear_validity_warning(scene.device, ts.z)
-    if warning:
-        print(f"{scene.name}: {warning}")
+    report_linear_validity(scene, ts.z)
     return [h5, png]

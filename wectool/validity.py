@@ -192,11 +192,7 @@ def linear_heave_range(device, tol: float = 0.01, step: float = 0.002) -> tuple[
         z = 0.0
         while abs(z) < device.hull.draft + 1.0:
             nxt = z + sign * step
-            try:
-                a = device.hull.waterplane_area(nxt)
-            except Exception:  # noqa: BLE001 - a hull out of the water has no waterplane
-                break
-            if abs(a / a0 - 1.0) > tol:
+            if abs(device.hull.waterplane_area(nxt) / a0 - 1.0) > tol:  # 0 out of the water
                 break
             z = nxt
         limits.append(z)
@@ -214,3 +210,9 @@ def linear_validity_warning(device, heave) -> str | None:
             "where the waterplane area is constant; the linear model is past its validity there "
             "(use SPH, or wectool.timedomain.Cummins with nonlinear_hydrostatics=True)")
 
+
+def report_linear_validity(scene, heave) -> None:
+    """Print :func:`linear_validity_warning` for a scene's linear-model heave, if any."""
+    warning = linear_validity_warning(scene.device, heave)
+    if warning:
+        print(f"{scene.name}: {warning}")
