@@ -90,7 +90,8 @@ def mdbc_density(pos, ghost, active, nb, npos, nrho, nw, start, lo, inv, ncx, nc
                 for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
                     c_lo, c_hi = strip(xg, yg, zg, cy, cz, lo, inv, ncx, ncy, h2x4)
                     for blk in range(1, 4, 2):  # fluid: real and halo blocks
-                        for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
+                        for jj in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
+                            j = np.uint64(jj)  # unsigned: no negative-index wraparound
                             dx, dy, dz = npos[0, j] - xg, npos[1, j] - yg, npos[2, j] - zg
                             r2 = dx * dx + dy * dy + dz * dz
                             if r2 >= h2x4:

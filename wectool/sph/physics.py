@@ -147,7 +147,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
                     if blk == 1:
                         j0 = max(j0, i + 1)
                     fluid = (blk & 1) == 1
-                    for j in range(j0, start[blk * nc + c_hi]):
+                    for jj in range(j0, start[blk * nc + c_hi]):
+                        j = np.uint64(jj)  # unsigned: no negative-index wraparound per access
                         dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
                         r2 = dx * dx + dy * dy + dz * dz
                         if r2 >= h2x4 or r2 < 1e-18:
@@ -190,7 +191,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
                         dr += mj * (f * ci - ddiff * invrj)
                         if blk == 3:
                             continue
-                        k = j
+                        k = jj
                         fx = fy = fz = mi * coef
                         if blk == 2:  # a boundary halo: its real particle, mirrored
                             k = src[j]
