@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit, prange
 
 from .axisymmetric import meridian_weights
-from .particles import Particles
+from .particles import Particles, take_columns
 
 
 @dataclass
@@ -198,8 +198,40 @@ def sort_particles(particles: Particles, grid: CellGrid):
     return nout, perm, start
 
 
+@njit(cache=True)
+def _append_images(src, flip, shift, side, axis, factor, offsets):
+    """The entries (src, flip, shift), then the images of those with bit 0 of ``side`` set,
+    then of those with bit 1: coordinate ``axis`` of an image is factor*x + offsets[bit]
+    (x = flip*pos[src] + shift; factor -1 mirrors, +1 shifts)."""
+    m = src.shape[0]
+    count = 0
+    for k in range(m):
+        count += (side[k] & 1) + ((side[k] >> 1) & 1)
+    out_src = np.empty(m + count, src.dtype)
+    out_flip = np.empty((3, m + count))
+    out_shift = np.empty((3, m + count))
+    out_src[:m] = src
+    out_flip[:, :m] = flip
+    out_shift[:, :m] = shift
+    e = m
+    for bit in range(2):
+        for k in range(m):
+            if (side[k] >> bit) & 1:
+                out_src[e] = src[k]
+                for d in range(3):
+                    out_flip[d, e] = flip[d, k]
+                    out_shift[d, e] = shift[d, k]
+                out_flip[axis, e] = factor * flip[axis, k]
+                out_shift[axis, e] = factor * shift[axis, k] + offsets[bit]
+                e += 1
+    return out_src, out_flip, out_shift
+
+
 def _halos(particles: Particles, h: float, periodic, symmetry):
-    """Affine images (src, flip, shift) of the real particles, halos included."""
+    """Affine images (src, flip, shift) of the real particles, halos included: for each
+    periodic plane the entries within 2h of its low end shifted by +period, then those
+    within 2h of its high end by -period; then for each symmetry plane the mirror images
+    of the entries within 2h of it."""
     n = particles.n
     src = np.arange(n)
     flip = np.ones((3, n))
@@ -208,21 +240,14 @@ def _halos(particles: Particles, h: float, periodic, symmetry):
     for pl in periodic:
         a, length = pl.axis, pl.hi - pl.lo
         x = flip[a] * particles.pos[a, src] + shift[a]
-        parts = [(src, flip, shift)]
-        for near, sign in ((x < pl.lo + reach, 1.0), (x >= pl.hi - reach, -1.0)):
-            s = shift[:, near].copy()
-            s[a] += sign * length
-            parts.append((src[near], flip[:, near], s))
-        src, flip, shift = (np.concatenate([p[i] for p in parts], axis=-1) for i in range(3))
+        side = (x < pl.lo + reach).astype(np.int8) | ((x >= pl.hi - reach).astype(np.int8) << 1)
+        src, flip, shift = _append_images(src, flip, shift, side, a, 1.0, np.array([length, -length]))
     for sp in symmetry:
         a = sp.axis
         x = flip[a] * particles.pos[a, src] + shift[a]
-        near = np.abs(x - sp.position) < reach
-        f, s = flip[:, near].copy(), shift[:, near].copy()
-        f[a], s[a] = -f[a], 2.0 * sp.position - s[a]
-        src = np.concatenate([src, src[near]])
-        flip = np.concatenate([flip, f], axis=1)
-        shift = np.concatenate([shift, s], axis=1)
+        side = (np.abs(x - sp.position) < reach).astype(np.int8)
+        src, flip, shift = _append_images(src, flip, shift, side, a, -1.0,
+                                          np.array([2.0 * sp.position, 0.0]))
     return src, flip, shift
 
 
@@ -246,8 +271,7 @@ def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
     keys -= np.where(src < particles.nb, nc, 0)  # ... boundary entries to block 0,
     keys[n:] += 2 * nc  # ... and halos to blocks 2 and 3, after every real particle
     perm, start = counting_sort(keys, 4 * nc)
-    nl = NeighbourList(grid, src[perm], np.ascontiguousarray(flip[:, perm]),
-                       np.ascontiguousarray(shift[:, perm]), start, pos, vel,
-                       np.empty(m), np.empty(m), r_min=r_min)
+    nl = NeighbourList(grid, src[perm], take_columns(flip, perm), take_columns(shift, perm),
+                       start, pos, vel, np.empty(m), np.empty(m), r_min=r_min)
     nl.refresh(particles)
     return nl

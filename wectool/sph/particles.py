@@ -21,8 +21,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit, prange
 
 FLUID = 0
+
+
+@njit(cache=True, parallel=True)
+def take_columns(a, perm):
+    """a[:, perm] of a 2D array as a new C-contiguous array (numpy's fancy take along
+    the second axis of a (3, n) array is several times slower)."""
+    out = np.empty((a.shape[0], perm.shape[0]), a.dtype)
+    for i in prange(perm.shape[0]):
+        k = perm[i]
+        for d in range(a.shape[0]):
+            out[d, i] = a[d, k]
+    return out
 
 
 @dataclass
@@ -64,7 +77,7 @@ class Particles:
     def permute(self, perm: np.ndarray) -> None:
         """Reorder all particles by ``perm`` (which must keep boundary first)."""
         for name in ("pos", "vel", "ghost", "ref"):
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[:, perm]))
+            setattr(self, name, take_columns(getattr(self, name), perm))
         for name in ("rho", "group", "ids", "r0"):
             if getattr(self, name) is not None:
                 setattr(self, name, getattr(self, name)[perm])
