@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit, prange
 
 from .particles import Particles
 
@@ -54,20 +55,41 @@ class Symplectic:
         """Nothing to restore."""
 
     def predict(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
-        f = p.fluid
-        self.pos0[:], self.vel0[:], self.rho0[:] = p.pos, p.vel, p.rho
-        p.rho += 0.5 * dt * drho
-        p.vel[:, f] += 0.5 * dt * ace[:, f]
-        p.pos[:, f] += 0.5 * dt * self.vel0[:, f]
-        _clamp_boundary(p, rho0)
+        _predict(p.pos, p.vel, p.rho, ace, drho, dt, rho0, p.nb, self.pos0, self.vel0, self.rho0)
 
     def correct(self, p: Particles, ace, drho, dt: float, rho0: float) -> None:
-        f = p.fluid
-        eps = -drho / p.rho * dt
-        p.rho[:] = self.rho0 * (2.0 - eps) / (2.0 + eps)
-        p.vel[:, f] = self.vel0[:, f] + dt * ace[:, f]
-        p.pos[:, f] = self.pos0[:, f] + 0.5 * dt * (p.vel[:, f] + self.vel0[:, f])
-        _clamp_boundary(p, rho0)
+        _correct(p.pos, p.vel, p.rho, ace, drho, dt, rho0, p.nb, self.pos0, self.vel0, self.rho0)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _predict(pos, vel, rho, ace, drho, dt, rho0, nb, pos0, vel0, rho_0):
+    """Symplectic predictor in place (start of step saved in pos0, vel0, rho_0); boundary
+    densities kept >= rho0."""
+    for i in prange(rho.shape[0]):
+        for d in range(3):
+            pos0[d, i], vel0[d, i] = pos[d, i], vel[d, i]
+        rho_0[i] = rho[i]
+        rho[i] += 0.5 * dt * drho[i]
+        if i < nb:
+            rho[i] = max(rho[i], rho0)
+            continue
+        for d in range(3):
+            vel[d, i] += 0.5 * dt * ace[d, i]
+            pos[d, i] += 0.5 * dt * vel0[d, i]
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _correct(pos, vel, rho, ace, drho, dt, rho0, nb, pos0, vel0, rho_0):
+    """Symplectic corrector in place; boundary densities kept >= rho0."""
+    for i in prange(rho.shape[0]):
+        eps = -drho[i] / rho[i] * dt
+        rho[i] = rho_0[i] * (2.0 - eps) / (2.0 + eps)
+        if i < nb:
+            rho[i] = max(rho[i], rho0)
+            continue
+        for d in range(3):
+            vel[d, i] = vel0[d, i] + dt * ace[d, i]
+            pos[d, i] = pos0[d, i] + 0.5 * dt * (vel[d, i] + vel0[d, i])
 
 
 class Verlet:
