@@ -1,0 +1,114 @@
+"""Where an SPH step goes: the time of each phase of a scene's step, one numba thread.
+
+The scene's tank is built as `wectool run` builds it (wectool.sph.wec.options, build_tank,
+Tank.simulation; no settling), stepped 3 times (numba compilation, caches), then
+``--steps`` steps are timed with every phase wrapped in a timer: the neighbour cells
+(sort by cell, state permutation, halo images, view build), the evaluation (view
+refresh, densities/pressures of the view, mDBC ghost nodes, interactions, group forces),
+the integrator stages, the hooks (wavemaker, damping zones, bodies), the time-step
+reduction and the stability check. Nested phases are included in their parents
+(_neighbour_cells holds sort_particles and build, _evaluate holds interact and mDBC).
+A phase's figure is wall time per step; on a shared machine compare the cpu line.
+
+    python benchmarks/sph_phases.py                    # Case004 quick preset, 150 steps
+    python benchmarks/sph_phases.py --quick            # 20 steps
+    python benchmarks/sph_phases.py examples/case149_closed_loop.toml --steps 100
+
+Measured (Case004 quick: dp 0.1 m, h/dp 1.73, 59,840 particles of which 16,592 boundary;
+one thread, 2-core Xeon shared with other jobs, ms per step):
+
+    phase                    before   after (commits cf80d94, b370339, 619fdb8)
+    interact (2 per step)     186.9   182.6
+    mdbc_density               28.1    27.8
+    _neighbour_cells           11.6     7.8
+    predict + correct           2.3     1.2
+    hooks                       1.2     1.2
+    group forces (2)            0.7     0.7
+    whole step (wall)         233.4   224.0   (2.56e5 -> 2.67e5 particle-steps/s)
+
+The pair kernels are 93 % of the step; see benchmarks/sph.py for what limits them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import functools
+import os
+import re
+import sys
+import time
+
+import numba
+
+
+def _timed(owner, name, label, table, calls):
+    f = getattr(owner, name)
+
+    @functools.wraps(f)
+    def wrapper(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return f(*args, **kwargs)
+        finally:
+            table[label] += time.perf_counter() - t0
+            calls[label] += 1
+
+    setattr(owner, name, wrapper)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("scene", nargs="?", default="examples/case004_fixed.toml")
+    ap.add_argument("--steps", type=int, default=None, help="timed steps (default 150, --quick 20)")
+    ap.add_argument("--quick", action="store_true", help="20 timed steps")
+    args = ap.parse_args(argv)
+    steps = args.steps or (20 if args.quick else 150)
+    numba.set_num_threads(1)
+
+    from wectool.scene import load_scene
+    from wectool.sph import (bodies, damping, integrators, neighbours, particles, runner,
+                             wavemaker, wec)
+
+    scene = load_scene(args.scene)
+    sim = wec.build_tank(scene, wec.options(scene)).simulation()
+    sim.settings.threads = 1
+    for _ in range(3):
+        sim.step()
+    table, calls = collections.defaultdict(float), collections.Counter()
+    for owner, names in ((runner, ("sort_particles", "build", "interact", "mdbc_density",
+                                   "refresh_density", "check_step", "cfl_dt")),
+                         (neighbours, ("_halos", "gather_kinematics", "cell_keys", "counting_sort")),
+                         (runner.Simulation, ("_neighbour_cells", "_evaluate", "_group_forces",
+                                              "_time_step", "_run_hooks")),
+                         (integrators.Symplectic, ("predict", "correct")),
+                         (integrators.Verlet, ("step",)),
+                         (neighbours.NeighbourList, ("refresh",)),
+                         (particles.Particles, ("permute",)),
+                         (wavemaker.Piston, ("__call__",)),
+                         (damping.DampingZone, ("__call__",)),
+                         (bodies.RigidBody, ("__call__",))):
+        prefix = owner.__name__.split(".")[-1]
+        for name in names:
+            _timed(owner, name, f"{prefix}.{name}", table, calls)
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(steps):
+        sim.step()
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    n = sim.particles.n
+    print(f"{scene.name}: {n} particles ({sim.particles.nb} boundary), {steps} steps, "
+          f"load {os.getloadavg()[0]:.1f}")
+    for label, seconds in sorted(table.items(), key=lambda kv: -kv[1]):
+        print(f"  {label:32s} {1e3 * seconds / steps:8.2f} ms/step  ({calls[label] / steps:.0f} calls/step)")
+    for label, seconds in sorted(table.items(), key=lambda kv: -kv[1]):
+        print(f"sph_phase_{re.sub('_+', '_', label.replace('.', '_')).strip('_')}: "
+              f"{1e3 * seconds / steps:.2f} ms/step")
+    print(f"sph_step_wall: {1e3 * wall / steps:.1f} ms/step")
+    print(f"sph_step_cpu: {1e3 * cpu / steps:.1f} ms/step")
+    print(f"sph_particle_steps_per_s: {n * steps / wall:.3g} particle-steps/s")
+    print(f"sph_particle_steps_per_cpu_s: {n * steps / cpu:.3g} particle-steps/s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
