@@ -15,8 +15,8 @@ Why r-z and not a 3D wedge. Both were weighed for Case130 at dp = 3 cm (tank rad
 
 So the r-z formulation is used. The x coordinate is the radius r >= 0, z is up.
 
-Formulation (no swirl). Particle i is a ring of constant mass M_i = 2*pi*r0_i*m (m =
-rho0*dp^2, r0_i its radius when created), volume V_i = M_i/rho_i and meridian area
+Formulation (no swirl). Particle i is a ring of mass M_i = 2*pi*r0_i*m (m = rho0*dp^2,
+r0_i its radius when created, then traded between neighbours by :mod:`ringexchange`), volume V_i = M_i/rho_i and meridian area
 A_i = V_i/(2*pi*r_i) = m*w_i/rho_i with w_i = r0_i/r_i. Kernel sums run over the meridian
 half-plane, completed across the axis by mirror images (r -> -r, u_r -> -u_r): in a
 swirl-free axisymmetric flow every field is even in r except u_r, which is odd, so the
@@ -74,24 +74,28 @@ Measured on Case130 at dp = 0.03 m from the state at 3 s: the near-axis (r < 2h)
 stays at 0.2-0.4 m/s through 6.6 s, the float moving at up to 0.39 m/s (before: 1-8 m/s
 from 5.1 s, and the blow-up); the full run now goes on to 13.56 s.
 
-Not solved: rings drift towards the axis under the float. Fixed ring masses and isotropic
-particles cannot follow a ring that is stretched along the axis, so the column under the
-float (r < 0.12 m) fills with heavy rings: w = r0/r up to 2.3 at 7 s and 2-5 at 13.5 s,
-rings from r0 = 0.1-0.3 m at r = 0.02-0.11 m (40 particles there instead of 64 at 7 s).
+Rings drift towards the axis under the float. Fixed ring masses and isotropic particles
+cannot follow a ring that is stretched along the axis, so the column under the float
+(r < 0.12 m) fills with heavy rings: w = r0/r up to 2.3 at 7 s and 2-5 at 13.5 s (dp 0.03
+m), rings from r0 = 0.1-0.3 m at r = 0.02-0.11 m (40 particles there instead of 64 at 7 s).
 A heavy ring pushes its light neighbours w times harder than they push back; fluid is
 pressed into the float's bottom on the axis (from 7.2 s) and gets inside the hull, and at
-13.56 s the density reaches 1225 kg/m^3 there. Tried and not kept (each from a state of
-that run, 1 thread): resetting r0 to r (at 6.0 s with the earlier divergence; not mass
-conserving, a diagnostic) passed 6.18 s, but the axis stayed at 1 m/s and w was back at 2.5
-within 0.3 s; a conservative exchange of ring mass between fluid neighbours diffusing w
-(diffusivity delta*h*c0*(h/r)^2, exact to round-off: 4e-13 of the mass in 0.8 s), from 8 s:
-w fell from 2.1 to 1.1 within 0.1 s, but the sudden change of the meridian areas stirred
-the axis to 1.4-1.6 m/s and a particle went through the floor on the axis at 8.85 s; a hoop
-term -nu*u/r^2 with the artificial viscosity's nu = alpha*h*c0/8, from 4 s to 7.1 s: the
-heavy rings grew as without it (12 with w > 1.5 at 7 s, 13 without); the difference form
-without the blend (from the disturbed state at 5.0 s) still had 4 m/s on the axis at 5.3 s
-(it makes a particle on the axis incompressible). With the earlier divergence dp = 0.05 and
-0.04 m runs of Case130 stayed stable for 26 s.
+13.56 s the density reaches 1225 kg/m^3 there; at dp 0.04 m the run stopped at 14.4 s.
+Kept: the conservative ring-mass exchange of :mod:`ringexchange` (w diffused between fluid
+neighbours near the axis, D = 4.6e-4*h*c0 = 1e-3 m^2/s at dp 0.04 m). Case130 at dp
+0.04 m from rest (no settling): without it w reached 3.2 with 30 rings above w = 1.5 by
+15 s; with it the run went through the 26 s with w <= 2.9, at most 16 rings above 1.5, the
+near-axis fluid below 0.64 m/s and the density below 1011 kg/m^3. A 3x stronger exchange
+stirred the axis and a particle left the tank at 13 s. Tried and not kept (each from a
+state of the dp 0.03 m run, 1 thread): resetting r0 to r (at 6.0 s with the earlier
+divergence; not mass conserving, a diagnostic) passed 6.18 s, but the axis stayed at 1 m/s
+and w was back at 2.5 within 0.3 s; the same exchange 200x stronger (D = delta*h*c0), from
+8 s: w fell from 2.1 to 1.1 within 0.1 s, but the sudden change of the meridian areas
+stirred the axis to 1.4-1.6 m/s and a particle went through the floor on the axis at 8.85
+s; a hoop term -nu*u/r^2 with the artificial viscosity's nu = alpha*h*c0/8, from 4 s to
+7.1 s: the heavy rings grew as without it (12 with w > 1.5 at 7 s, 13 without); the
+difference form without the blend (from the disturbed state at 5.0 s) still had 4 m/s on
+the axis at 5.3 s (it makes a particle on the axis incompressible).
 """
 
 from __future__ import annotations

@@ -43,8 +43,9 @@ class Particles:
     """Per-particle state. ``mass`` is common to all particles: rho0*dp^dim [kg].
 
     In an axisymmetric (r-z) run each particle is a ring: x is the radius r, ``r0`` the
-    radius it was created at, its (constant) ring mass 2*pi*r0*mass, and its mass per unit
-    meridian area (what the planar kernel sums weigh) mass*r0/r (see :mod:`axisymmetric`).
+    radius it was created at (then traded between fluid neighbours, see :mod:`ringexchange`),
+    its ring mass 2*pi*r0*mass, and its mass per unit meridian area (what the planar kernel
+    sums weigh) mass*r0/r (see :mod:`axisymmetric`).
     """
 
     pos: np.ndarray  # (3, n) position [m]
@@ -56,7 +57,7 @@ class Particles:
     ids: np.ndarray  # (n,) int64 original index
     nb: int  # number of boundary particles (stored first)
     mass: float
-    r0: np.ndarray | None = None  # (n,) axisymmetric runs: ring radius at creation [m]
+    r0: np.ndarray | None = None  # (n,) axisymmetric runs: ring mass / (2*pi*mass) [m]
 
     @property
     def n(self) -> int:

@@ -27,6 +27,7 @@ from .integrators import Symplectic, Verlet, cfl_dt
 from .neighbours import CellGrid, Symmetry, build, sort_particles
 from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
 from .physics import RMIN, constants, interact, pressure, refresh_density
+from .ringexchange import exchange_ring_mass
 from .settings import SERIAL_BELOW, Settings
 from .stability import check_fixed_dt, check_step
 
@@ -67,6 +68,8 @@ class Simulation:
         n = self.particles.n
         self.ace, self.drho = np.zeros((3, n)), np.zeros(n)
         self.viscmax, self.nfluid = np.zeros(n), np.ones(n, np.int64)
+        m = n if s.axisymmetric else 0
+        self.ring_rate, self.ring_momentum = np.zeros(m), np.zeros((3, m))  # see ringexchange
         self.gravity = np.array([0.0, 0.0, -s.gravity])
         self.t, self.dt, self.dt_first = 0.0, 0.0, 0.0
         self.steps = self.evaluations = self.outside = 0
@@ -100,6 +103,8 @@ class Simulation:
         self._wrap_periodic()
         self._reflect_symmetry()
         self._neighbour_cells()
+        if self.settings.axisymmetric and self.settings.ring_diffusion > 0.0:
+            exchange_ring_mass(self)
         check_step(self)
         self._evaluate()
         self.wall_time += time.perf_counter() - t0

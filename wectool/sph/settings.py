@@ -47,6 +47,8 @@ class Settings:
     cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
     threads: int | None = None  # numba threads; None: 1 below SERIAL_BELOW particles, else all
     axisymmetric: bool = False  # dim 2 only: x is the radius of rings about the z axis
+    ring_diffusion: float = 4.6e-4  # axisymmetric: ring-mass exchange, D = this*h*c0 near the
+    # axis (see ringexchange; 0 switches it off)
 
     def __post_init__(self):
         if self.dim not in (2, 3):
@@ -56,6 +58,7 @@ class Settings:
         check_range("sph.coefsound", self.coefsound, 1.0, 100.0)
         check_range("sph.alpha", self.alpha, 0.0, 1.0)
         check_range("sph.delta", self.delta, 0.0, 1.0)
+        check_range("sph.ring_diffusion", self.ring_diffusion, 0.0, 0.1)
         check_range("sph.cfl", self.cfl, 0.0, 1.0, low_open=True)
         for field, value, allowed in (("sph.diffusion", self.diffusion, ("fourtakas", "molteni")),
                                       ("sph.boundary", self.boundary, ("mdbc", "dbc")),
