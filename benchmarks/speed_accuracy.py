@@ -20,7 +20,7 @@ al. 2021) and 1 - d1 is not available. Full runs take hours on this machine unti
 axisymmetric SPH mode (issue 9) makes the calm-water runs cheap; runs are cached, so a
 rerun costs only the fast rows.
 
-    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp ...] [--duration S]
+    python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp DP | NAME=DP,DP ...] [--duration S | NAME=S ...]
 """
 
 from __future__ import annotations
@@ -111,6 +111,20 @@ def correction_from_reference(scene, hydro, runs):
                                 scene.device.hydrostatics().waterplane_area, rho=scene.device.rho)
 
 
+def per_scene(items, scenes, parse, option: str) -> dict:
+    """Values of an option given for every scene (VALUE: key None) or per scene (NAME=VALUE)."""
+    out = {}
+    for item in items:
+        name, _, value = item.partition("=") if "=" in item else ("", "", item)
+        if name and name not in scenes:
+            raise SystemExit(f"{option} {item}: unknown scene {name!r}; one of {', '.join(sorted(scenes))}")
+        try:
+            out[name or None] = parse(value)
+        except ValueError:
+            raise SystemExit(f"{option} {item}: expected a number, or NAME=number") from None
+    return out
+
+
 def slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
 
@@ -120,20 +134,28 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="cheap rows plus one coarse Case130 SPH run")
     ap.add_argument("--out", default=str(ROOT / "runs" / "speed_accuracy"), help="folder for PNG and table")
     ap.add_argument("--correction", help="ViscousCorrection HDF5 (default: fitted to the Case130 reference run)")
-    ap.add_argument("--duration", type=float, help="simulated SPH time [s] (default: the scene's; --quick 4 s)")
+    ap.add_argument("--duration", nargs="+", default=[],
+                    help="simulated SPH time [s] for every scene, or per scene as NAME=S (e.g. Case149=11); "
+                         "default: the scene's (--quick 4 s)")
     ap.add_argument("--scenes", nargs="+", choices=sorted(SCENES), default=sorted(SCENES), help="which scenes")
-    ap.add_argument("--dp", type=float, nargs="+",
-                    help="SPH dps (default: --quick 0.2 m for Case130; else the quick preset's dp and 0.75 of it)")
+    ap.add_argument("--dp", nargs="+", default=[],
+                    help="SPH dps [m] for every scene, or per scene as NAME=DP,DP (e.g. Case149=0.1,0.085); default: "
+                         "--quick 0.2 m for Case130, else the quick preset's dp and 0.75 of it")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    durations = per_scene(args.duration, SCENES, float, "--duration")
+    dps = per_scene(args.dp, SCENES, lambda v: [float(x) for x in v.split(",")], "--dp")
+
     def plan(scene):
         """(dps, duration) of the scene's SPH runs: --quick one coarse short Case130 run; else
         the quick preset's dp (of the mode the scene runs in) and 0.75 of it."""
+        duration = durations.get(scene.name, durations.get(None))
+        chosen = dps.get(scene.name, dps.get(None))
         if args.quick:
-            return (args.dp or [0.2], args.duration or 4.0) if scene.force is not None else ([], None)
+            return (chosen or [0.2], duration or 4.0) if scene.force is not None else ([], None)
         dp = options(scene).dp
-        return args.dp or [dp, round(0.75 * dp, 4)], args.duration
+        return chosen or [dp, round(0.75 * dp, 4)], duration
     correction = ViscousCorrection.load(args.correction) if args.correction else None
     table = ["| scene | method | setting | runtime [s] | amplitude error | 1 - d1 |", "|---|---|---|---|---|---|"]
     lines = []
