@@ -84,6 +84,18 @@ def test_restored_run_is_bit_identical(tmp_path, threads, steps):
     assert b.history == a.history
 
 
+def test_view_of_another_build_is_refused():
+    """A saved neighbour view whose length is not what this build makes from the same state
+    (e.g. halos of another width) is refused with a clear error, not copied: the pair
+    kernels would read and write past its end."""
+    sim = _flume_sim(1)
+    sim.step()
+    state = sim.state()
+    state["view"] = {k: v[..., :-3] for k, v in state["view"].items()}
+    with pytest.raises(SceneError, match="another version"):
+        _flume_sim(1).restore(state)
+
+
 def test_every_particle_field_is_saved(tmp_path):
     """Fields added to Particles later (e.g. an axisymmetric r0) need no change here."""
     sim = _flume_sim()

@@ -342,7 +342,12 @@ class Simulation:
         self.integrator.restore(state["integrator"])
         with self._threads():
             self._neighbour_cells()
+        entries = self.neighbours.src.shape[0]
         for name, value in state["view"].items():
+            if value.shape[-1] not in (1, entries):  # (the 3D runs' unused weights have 1)
+                raise SceneError("--resume", f"the saved neighbour view has {value.shape[-1]} entries, this "
+                                 f"build makes {entries} from the same state: the checkpoint was written "
+                                 "by another version of wectool")
             view = getattr(self.neighbours, name)
             if view.shape == value.shape:
                 view[...] = value  # in place: an aliased view shares the particle arrays
