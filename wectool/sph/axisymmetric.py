@@ -81,12 +81,18 @@ m), rings from r0 = 0.1-0.3 m at r = 0.02-0.11 m (40 particles there instead of 
 A heavy ring pushes its light neighbours w times harder than they push back; fluid is
 pressed into the float's bottom on the axis (from 7.2 s) and gets inside the hull, and at
 13.56 s the density reaches 1225 kg/m^3 there; at dp 0.04 m the run stopped at 14.4 s.
-Kept: the conservative ring-mass exchange of :mod:`ringexchange` (w diffused between fluid
-neighbours near the axis, D = 4.6e-4*h*c0 = 1e-3 m^2/s at dp 0.04 m). Case130 at dp
-0.04 m from rest (no settling): without it w reached 3.2 with 30 rings above w = 1.5 by
-15 s; with it the run went through the 26 s with w <= 2.9, at most 16 rings above 1.5, the
-near-axis fluid below 0.64 m/s and the density below 1011 kg/m^3. A 3x stronger exchange
-stirred the axis and a particle left the tank at 13 s. Tried and not kept (each from a
+Kept, a partial remedy: the conservative ring-mass exchange of :mod:`ringexchange` (w
+diffused between fluid neighbours near the axis, D = 4.6e-4*h*c0 = 1e-3 m^2/s at dp 0.04
+m). Case130 at dp 0.04 m from rest (no settling): without it w reached 3.2 with 30 rings
+above w = 1.5 by 15 s; with it one run went through the 26 s (w <= 2.9, at most 16 rings
+above 1.5, the near-axis fluid below 0.64 m/s, density below 1011 kg/m^3), but the same
+scene through `wectool run` (1 s of settling first) stopped at 18.75 s: a ring from r0 =
+0.12 m had reached r = 0.012 m (w = 10) under the float, its neighbours heavy too (w =
+3-6), so the exchange, which only evens w out between neighbours, could not lighten it;
+beyond w ~ 6 a ring's meridian area (w dp^2) is wider than its kernel and it loses its
+neighbours. A 3x stronger exchange stirred the axis and a particle left the tank at 13 s.
+A smoothing length h*sqrt(w) (at most 2h, pairs at the mean) for heavy rings, with the
+exchange: the run from rest left the tank at 7.5 s (w = 11 by 7 s). Tried and not kept (each from a
 state of the dp 0.03 m run, 1 thread): resetting r0 to r (at 6.0 s with the earlier
 divergence; not mass conserving, a diagnostic) passed 6.18 s, but the axis stayed at 1 m/s
 and w was back at 2.5 within 0.3 s; the same exchange 200x stronger (D = delta*h*c0), from
