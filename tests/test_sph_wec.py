@@ -88,8 +88,9 @@ def test_case130_quick_against_linear_model(tmp_path):
     from dataclasses import replace
 
     scene = wectool.load_scene(EXAMPLES / "case130_radiation.toml")
-    # measured at this preset: fluid density left [0.8, 1.2] rho0 at t = 9.29 s (2026-12-14) and at
-    # 14.4 s after the near-axis divergence fix (heavy rings on the axis, see wectool.sph.axisymmetric)
+    # measured at this preset: fluid density left [0.8, 1.2] rho0 at t = 9.29 s (2026-12-14), at
+    # 14.4 s after the near-axis divergence fix and at 18.75 s with the ring-mass exchange (heavy
+    # rings on the axis, see wectool.sph.axisymmetric)
     scene = replace(scene, sph={**scene.sph, "duration": 9.0})
     h5, _ = run_scene(scene, tmp_path, progress=False)
     attrs = read_series(h5)["attrs"]
