@@ -16,9 +16,15 @@ Case130 reference run (one amplitude: friction only, as in the design study).
 --quick: the cheap rows plus one coarse SPH run (Case130, dp 0.2 m, 4 s; under a minute on
 the 2-core machine, instant once cached). Case149 then has no SPH run: its amplitude
 reference is the published SPH heave amplitude (0.02 m at dp 0.02 m, Ropero-Giralda et
-al. 2021) and 1 - d1 is not available. Full runs take hours on this machine until the
-axisymmetric SPH mode (issue 9) makes the calm-water runs cheap; runs are cached, so a
-rerun costs only the fast rows.
+al. 2021) and 1 - d1 is not available. Runs are cached, so a rerun costs only the fast
+rows. A full run that fits this machine (2026-12-15, one thread per SPH run, two at a
+time: Case130 axisymmetric 503 s + 1,010 s, Case149 3D 2,766 s + 5,036 s):
+
+    python benchmarks/speed_accuracy.py --duration Case130=13 Case149=11 \
+        --dp Case130=0.04,0.03 Case149=0.1,0.085
+
+(13 s: the axisymmetric Case130 stops at ~18.7 s, see wectool.sph.ringexchange; 11 s
+covers Case149's comparison window from 7.9 s, two wave periods.)
 
     python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp DP | NAME=DP,DP ...] [--duration S | NAME=S ...]
 """
