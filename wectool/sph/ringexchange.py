@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit, prange
 
 from .kernels import wendland_f
@@ -92,11 +91,8 @@ def exchange_ring_mass(sim) -> None:
     """One time step of ring-mass exchange for the run ``sim`` (after its neighbour view
     was rebuilt; ``sim.dt`` is the step)."""
     p, s, nl = sim.particles, sim.settings, sim.neighbours
-    nl.refresh(p)
-    if sim.ring_rate.shape[0] != p.n:
-        sim.ring_rate, sim.ring_momentum = np.zeros(p.n), np.zeros((3, p.n))
+    nl.refresh(p)  # the view's positions (the mirror images across the axis) for this state
     ring_exchange_rates(p.pos, p.vel, p.r0, p.nb, nl.pos, nl.src, nl.start, *sim.grid.args(), s.h,
                         sim.cst[FK], s.dp * s.dp, sim.r_min, s.ring_diffusion * s.h * sim.c0,
                         sim.ring_rate, sim.ring_momentum)
     apply_ring_exchange(p.r0, p.vel, p.nb, sim.ring_rate, sim.ring_momentum, sim.dt)
-
