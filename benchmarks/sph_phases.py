@@ -3,11 +3,13 @@
 The scene's tank is built as `wectool run` builds it (wectool.sph.wec.options, build_tank,
 Tank.simulation; no settling), stepped 3 times (numba compilation, caches), then
 ``--steps`` steps are timed with every phase wrapped in a timer: the neighbour cells
-(sort by cell, state permutation, halo images, view build), the evaluation (view
+(displacement check; when rebuilt: sort by cell, state permutation, halo images, view
+and pair-list build), the evaluation (view
 refresh, densities/pressures of the view, mDBC ghost nodes, interactions, group forces),
 the integrator stages, the hooks (wavemaker, damping zones, bodies), the time-step
 reduction and the stability check. Nested phases are included in their parents
-(_neighbour_cells holds sort_particles and build, _evaluate holds interact and mDBC).
+(_neighbour_cells holds drift and _rebuild, which holds sort_particles, build and
+pair_lists; _evaluate holds interact and mDBC).
 A phase's figure is wall time per step; on a shared machine compare the cpu line.
 
     python benchmarks/sph_phases.py                    # Case004 quick preset, 150 steps
@@ -15,18 +17,24 @@ A phase's figure is wall time per step; on a shared machine compare the cpu line
     python benchmarks/sph_phases.py examples/case149_closed_loop.toml --steps 100
 
 Measured (Case004 quick: dp 0.1 m, h/dp 1.73, 59,840 particles of which 16,592 boundary;
-one thread, 2-core Xeon shared with other jobs, ms per step):
+one thread, 2-core Xeon shared with other jobs, ms per step; "lists": Verlet pair lists
+(wectool.sph.pairlist, skin 0.05*2h, rebuilt every ~37 steps here), the step before them
+re-measured at 225.1 ms):
 
-    phase                    before   after (commits cf80d94, b370339, 619fdb8)
-    interact (2 per step)     186.9   182.6
-    mdbc_density               28.1    27.8
-    _neighbour_cells           11.6     7.8
-    predict + correct           2.3     1.2
-    hooks                       1.2     1.2
-    group forces (2)            0.7     0.7
-    whole step (wall)         233.4   224.0   (2.56e5 -> 2.67e5 particle-steps/s)
+    phase                    before   after (commits cf80d94, b370339, 619fdb8)   lists
+    interact (2 per step)     186.9   182.6                                       105.6
+    mdbc_density               28.1    27.8                                        18.8
+    _neighbour_cells           11.6     7.8      (2 drift checks + rebuilds)        4.0
+    predict + correct           2.3     1.2                                         1.1
+    hooks                       1.2     1.2                                         1.5
+    group forces (2)            0.7     0.7                                         0.7
+    whole step (wall)         233.4   224.0   (2.56e5 -> 2.67e5 particle-steps/s)  134.5
+                                              (4.45e5 particle-steps/s)
 
-The pair kernels are 93 % of the step; see benchmarks/sph.py for what limits them.
+With the lists (4.6M candidates for ~3.9M pairs within 2h, against 2.5 candidates per pair
+from the cell strips) a rebuild costs ~150 ms, mostly the two strip scans of the lists.
+Case149 quick (61,712 particles): 229.1 -> 141.7 ms per step.
+The pair kernels are 92 % of the step; see benchmarks/sph.py for what limits them.
 """
 
 from __future__ import annotations
@@ -76,11 +84,11 @@ def main(argv=None):
     for _ in range(3):
         sim.step()
     table, calls = collections.defaultdict(float), collections.Counter()
-    for owner, names in ((runner, ("sort_particles", "build", "interact", "mdbc_density",
-                                   "refresh_density", "check_step", "cfl_dt")),
+    for owner, names in ((runner, ("sort_particles", "build", "pair_lists", "drift", "interact",
+                                   "mdbc_density", "refresh_density", "check_step", "cfl_dt")),
                          (neighbours, ("_halos", "gather_kinematics", "cell_keys", "counting_sort")),
-                         (runner.Simulation, ("_neighbour_cells", "_evaluate", "_group_forces",
-                                              "_time_step", "_run_hooks")),
+                         (runner.Simulation, ("_neighbour_cells", "_rebuild", "_evaluate",
+                                              "_group_forces", "_time_step", "_run_hooks")),
                          (integrators.Symplectic, ("predict", "correct")),
                          (integrators.Verlet, ("step",)),
                          (neighbours.NeighbourList, ("refresh",)),

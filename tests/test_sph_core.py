@@ -71,8 +71,8 @@ def test_mdbc_reproduces_linear_density(dim):
     p, nl = sim.particles, sim.neighbours
     grad = np.array([3.0, 2.0 if dim == 3 else 0.0, -5.0])
     p.rho[:] = 1000.0 + grad @ p.pos
-    boundaries.mdbc_density(p.pos, p.ghost, np.ones(p.nb, bool), p.nb, nl.pos, nl.rho, nl.w, nl.start,
-                            *sim.grid.args(), sim.cst, dim, p.rho)
+    boundaries.mdbc_density(p.pos, p.ghost, np.ones(p.nb, bool), p.nb, nl.pos, nl.rho, nl.w,
+                            *nl.ghost_pairs, sim.cst, dim, p.rho)
     b = slice(0, p.nb)
     ghost = p.pos[:, b] + p.ghost[:, b]
     near = (ghost[2] < 0.15) & np.all(ghost >= -1e-9, axis=0)  # ghost inside the fluid block

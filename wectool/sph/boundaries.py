@@ -29,7 +29,6 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import wendland, wendland_f
-from .neighbours import cell_of, strip
 from .physics import AD, AXI, FK, H, MASS, RHO0
 
 DET_MIN = 1e-5
@@ -68,14 +67,14 @@ def _solve4(a, rhs):
 
 
 @njit(cache=True, parallel=True)
-def mdbc_density(pos, ghost, active, nb, npos, nrho, nw, start, lo, inv, ncx, ncy, ncz, reach,
-                 cst, dim, rho):
-    """mDBC: overwrite rho[b] of the active boundary particles b < nb (see module doc);
-    axisymmetric runs weigh neighbour j by nw[j] (:mod:`axisymmetric`)."""
+def mdbc_density(pos, ghost, active, nb, npos, nrho, nw, off, idx, cst, dim, rho):
+    """mDBC: overwrite rho[b] of the active boundary particles b < nb (see module doc) from
+    the fluid entries within 2h of their ghost nodes among the candidates
+    idx[off[b]:off[b + 1]] of the ghost list (:mod:`pairlist`); axisymmetric runs weigh
+    neighbour j by nw[j] (:mod:`axisymmetric`)."""
     h, m, fk, ad, rho0 = cst[H], cst[MASS], cst[FK], cst[AD], cst[RHO0]
     axi = cst[AXI] != 0.0
     h2x4, invh = 4.0 * h * h, 1.0 / h
-    nc = ncx * ncy * ncz
     for chunk in prange((nb + CHUNK - 1) // CHUNK):
         a = np.empty((4, 4))
         rhs = np.empty(4)
@@ -85,42 +84,37 @@ def mdbc_density(pos, ghost, active, nb, npos, nrho, nw, start, lo, inv, ncx, nc
             xg, yg, zg = pos[0, b] + ghost[0, b], pos[1, b] + ghost[1, b], pos[2, b] + ghost[2, b]
             a[:, :] = 0.0
             rhs[:] = 0.0
-            ix, iy, iz = cell_of(xg, yg, zg, lo, inv, ncx, ncy, ncz)
-            for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
-                for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                    c_lo, c_hi = strip(xg, yg, zg, cy, cz, lo, inv, ncx, ncy, h2x4)
-                    for blk in range(1, 4, 2):  # fluid: real and halo blocks
-                        for jj in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
-                            j = np.uint64(jj)  # unsigned: no negative-index wraparound
-                            dx, dy, dz = npos[0, j] - xg, npos[1, j] - yg, npos[2, j] - zg
-                            r2 = dx * dx + dy * dy + dz * dz
-                            if r2 >= h2x4:
-                                continue
-                            q = np.sqrt(r2) * invh
-                            v = m * nw[j] / nrho[j] if axi else m / nrho[j]
-                            w = wendland(q, ad) * v
-                            f = -wendland_f(q, fk) * v  # grad_g W(x_g - x_j) = -f*(x_j - x_g)
-                            gx, gy, gz = f * dx, f * dy, f * dz
-                            a[0, 0] += w
-                            a[0, 1] += dx * w
-                            a[0, 2] += dy * w
-                            a[0, 3] += dz * w
-                            a[1, 0] += gx
-                            a[2, 0] += gy
-                            a[3, 0] += gz
-                            a[1, 1] += gx * dx
-                            a[1, 2] += gx * dy
-                            a[1, 3] += gx * dz
-                            a[2, 1] += gy * dx
-                            a[2, 2] += gy * dy
-                            a[2, 3] += gy * dz
-                            a[3, 1] += gz * dx
-                            a[3, 2] += gz * dy
-                            a[3, 3] += gz * dz
-                            rhs[0] += w * nrho[j]
-                            rhs[1] += gx * nrho[j]
-                            rhs[2] += gy * nrho[j]
-                            rhs[3] += gz * nrho[j]
+            for e in range(off[b], off[b + 1]):
+                j = np.uint64(idx[e])  # unsigned: no negative-index wraparound
+                dx, dy, dz = npos[0, j] - xg, npos[1, j] - yg, npos[2, j] - zg
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= h2x4:
+                    continue
+                q = np.sqrt(r2) * invh
+                v = m * nw[j] / nrho[j] if axi else m / nrho[j]
+                w = wendland(q, ad) * v
+                f = -wendland_f(q, fk) * v  # grad_g W(x_g - x_j) = -f*(x_j - x_g)
+                gx, gy, gz = f * dx, f * dy, f * dz
+                a[0, 0] += w
+                a[0, 1] += dx * w
+                a[0, 2] += dy * w
+                a[0, 3] += dz * w
+                a[1, 0] += gx
+                a[2, 0] += gy
+                a[3, 0] += gz
+                a[1, 1] += gx * dx
+                a[1, 2] += gx * dy
+                a[1, 3] += gx * dz
+                a[2, 1] += gy * dx
+                a[2, 2] += gy * dy
+                a[2, 3] += gy * dz
+                a[3, 1] += gz * dx
+                a[3, 2] += gz * dy
+                a[3, 3] += gz * dz
+                rhs[0] += w * nrho[j]
+                rhs[1] += gx * nrho[j]
+                rhs[2] += gy * nrho[j]
+                rhs[3] += gz * nrho[j]
             if a[0, 0] <= 0.0:
                 continue
             shepard = rhs[0] / a[0, 0]

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .particles import Particles
+from .particles import Particles, take_columns
 
 
 def cfl_dt(ace_fluid: np.ndarray, viscmax: np.ndarray, h: float, c0: float, cfl: float) -> float:
@@ -45,7 +45,10 @@ class Symplectic:
         self.rho0 = np.empty(n)
 
     def permute(self, perm) -> None:
-        """Nothing carries over between steps."""
+        """The state at the start of the step follows a re-sort between the predictor and
+        the corrector (a pair-list rebuild, see runner)."""
+        self.pos0, self.vel0 = take_columns(self.pos0, perm), take_columns(self.vel0, perm)
+        self.rho0 = self.rho0[perm]
 
     def state(self) -> dict:
         """Checkpoint state: none (pos0, vel0, rho0 are scratch within a step)."""

@@ -13,10 +13,11 @@ an affine image of a real particle: ``pos = flip*pos[src] + shift``, ``vel = fli
 (flip = -1 on a mirrored axis). Halos have blocks of their own (2 = boundary halo, 3 =
 fluid halo; ``start`` has 4*ncells + 1 entries), so the view's first n entries are the real
 particles in the state's order: view index == particle index, which the pair-symmetric
-loop of :func:`physics.interact` relies on. The view is rebuilt once per time step and refilled from
-the state at every force evaluation, so the symplectic predictor and corrector share one
-cell list; particles move ~0.01h per half step, and the Wendland kernel's fifth-order
-zero at 2h makes pairs that cross the searched range meanwhile negligible.
+loop of :func:`physics.interact` relies on. The view and its pair lists (:mod:`pairlist`:
+the candidates within 2h + skin) are rebuilt when a particle has moved more than skin/2
+since the last build, and refilled from the state at every force evaluation; in between
+an entry may lie as far as its displacement since the build from the cell it is sorted in
+(a cell search widens its strips by that slack, ``Simulation.cell_slack``).
 """
 
 from __future__ import annotations
@@ -98,11 +99,18 @@ class NeighbourList:
     aliased: bool = False  # no halos: pos, vel, rho *are* the (sorted) state arrays
     w: np.ndarray = field(default_factory=lambda: np.ones(1))  # (m,) axisymmetric: r0/r
     r_min: float = 0.0  # axisymmetric: radius floor of the weights [m]
+    pairs: tuple = ()  # (off, idx): interaction list of the fluid targets (pairlist)
+    ghost_pairs: tuple = ()  # (off, idx): ghost list of the boundary particles (mDBC)
 
     @property
     def nb(self) -> int:
         """Number of real boundary entries (they come first)."""
         return int(self.start[self.grid.ncells])
+
+    @property
+    def fluid_halos(self) -> int:
+        """First fluid-halo entry (the last block)."""
+        return int(self.start[3 * self.grid.ncells])
 
     def refresh(self, particles: Particles) -> None:
         """Copy the current positions and velocities into the view."""
@@ -227,16 +235,15 @@ def _append_images(src, flip, shift, side, axis, factor, offsets):
     return out_src, out_flip, out_shift
 
 
-def _halos(particles: Particles, h: float, periodic, symmetry):
+def _halos(particles: Particles, reach: float, periodic, symmetry):
     """Affine images (src, flip, shift) of the real particles, halos included: for each
-    periodic plane the entries within 2h of its low end shifted by +period, then those
-    within 2h of its high end by -period; then for each symmetry plane the mirror images
-    of the entries within 2h of it."""
+    periodic plane the entries within ``reach`` [m] of its low end shifted by +period, then
+    those within ``reach`` of its high end by -period; then for each symmetry plane the
+    mirror images of the entries within ``reach`` of it."""
     n = particles.n
     src = np.arange(n)
     flip = np.ones((3, n))
     shift = np.zeros((3, n))
-    reach = 2.0 * h
     for pl in periodic:
         a, length = pl.axis, pl.hi - pl.lo
         x = flip[a] * particles.pos[a, src] + shift[a]
@@ -252,26 +259,26 @@ def _halos(particles: Particles, h: float, periodic, symmetry):
 
 
 def build(particles: Particles, grid: CellGrid, h: float, start, periodic=(),
-          symmetry=(), r_min: float = 0.0) -> NeighbourList:
-    """Sorted neighbour view (real particles and halos) of a state sorted by
-    sort_particles (``start`` is its cell start array); ``r_min`` [m]: radius floor of the
+          symmetry=(), r_min: float = 0.0, skin: float = 0.0) -> NeighbourList:
+    """Sorted neighbour view (real particles, and halos within 2h + ``skin`` [m] of their
+    planes) of a state sorted by sort_particles (``start`` is its cell start array), without
+    its pair lists (:func:`pairlist.pair_lists`); ``r_min`` [m]: radius floor of the
     axisymmetric weights."""
-    src, flip, shift = _halos(particles, h, periodic, symmetry)
+    src, flip, shift = _halos(particles, 2.0 * h + skin, periodic, symmetry)
     m, n, nc = src.shape[0], particles.n, grid.ncells
     if m == n:  # no halos: the view is the state itself
         start = np.concatenate([start, np.full(2 * nc, n, np.int64)])  # empty halo blocks
         nl = NeighbourList(grid, src, flip, shift, start, particles.pos, particles.vel,
                            particles.rho, np.empty(m), aliased=True, r_min=r_min)
-        nl.refresh(particles)
-        return nl
-    pos, vel = np.empty((3, m)), np.empty((3, m))
-    gather_kinematics(src, flip, shift, particles.pos, particles.vel, pos, vel)
-    keys = np.empty(m, np.int64)
-    cell_keys(pos, 0, *grid.args()[:-1], keys)  # nb = 0: every key in block 1 ...
-    keys -= np.where(src < particles.nb, nc, 0)  # ... boundary entries to block 0,
-    keys[n:] += 2 * nc  # ... and halos to blocks 2 and 3, after every real particle
-    perm, start = counting_sort(keys, 4 * nc)
-    nl = NeighbourList(grid, src[perm], take_columns(flip, perm), take_columns(shift, perm),
-                       start, pos, vel, np.empty(m), np.empty(m), r_min=r_min)
+    else:
+        pos, vel = np.empty((3, m)), np.empty((3, m))
+        gather_kinematics(src, flip, shift, particles.pos, particles.vel, pos, vel)
+        keys = np.empty(m, np.int64)
+        cell_keys(pos, 0, *grid.args()[:-1], keys)  # nb = 0: every key in block 1 ...
+        keys -= np.where(src < particles.nb, nc, 0)  # ... boundary entries to block 0,
+        keys[n:] += 2 * nc  # ... and halos to blocks 2 and 3, after every real particle
+        perm, start = counting_sort(keys, 4 * nc)
+        nl = NeighbourList(grid, src[perm], take_columns(flip, perm), take_columns(shift, perm),
+                           start, pos, vel, np.empty(m), np.empty(m), r_min=r_min)
     nl.refresh(particles)
     return nl

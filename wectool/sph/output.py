@@ -9,6 +9,7 @@ is ignored), found on a dp/4 grid and refined linearly.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,19 +38,22 @@ class Probe:
 
 
 @njit(cache=True, parallel=True)
-def interpolate(points, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, ncz, reach, cst, out):
+def interpolate(points, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, ncz, slack, cst, out):
     """out[k] = (kernel sum, p, u, v, w) at points[k] (Shepard averages of the fluid;
-    axisymmetric runs weigh neighbour j by nw[j])."""
+    axisymmetric runs weigh neighbour j by nw[j]); the view's entries may lie up to
+    ``slack`` [m] from their cells (Simulation.cell_slack)."""
     h, m, ad = cst[H], cst[MASS], cst[AD]
     axi = cst[AXI] != 0.0
     nc = ncx * ncy * ncz
+    rc = 2.0 * h + slack  # cells searched
+    reach = int(math.ceil(rc * inv - 1e-9))
     for k in prange(points.shape[0]):
         x, y, z = points[k, 0], points[k, 1], points[k, 2]
         ix, iy, iz = cell_of(x, y, z, lo, inv, ncx, ncy, ncz)
         acc = np.zeros(5)
         for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
             for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                c_lo, c_hi = strip(x, y, z, cy, cz, lo, inv, ncx, ncy, 4.0 * h * h)
+                c_lo, c_hi = strip(x, y, z, cy, cz, lo, inv, ncx, ncy, rc * rc)
                 for blk in range(1, 4, 2):  # fluid: real and halo blocks
                     for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
                         r2 = (npos[0, j] - x) ** 2 + (npos[1, j] - y) ** 2 + (npos[2, j] - z) ** 2
@@ -72,7 +76,7 @@ def _kernel_sums(sim, points):
     nl = sim.neighbours
     out = np.empty((len(points), 5))
     interpolate(np.ascontiguousarray(points, dtype=float), nl.pos, nl.vel, nl.rho, nl.p, nl.w,
-                nl.start, *nl.grid.args(), sim.cst, out)
+                nl.start, *nl.grid.args()[:-1], sim.cell_slack(), sim.cst, out)
     return out
 
 

@@ -4,8 +4,8 @@ Layout. Vectors are stored as (3, n) float64 arrays so that each component is on
 contiguous array (``pos[0]`` is all x). 2D runs live in the x-z plane with y = 0, so one
 compiled kernel serves 2D and 3D. The first ``nb`` particles are boundary particles
 (group id >= 1, one id per named boundary group), the rest are fluid (group 0). The runner
-re-sorts both blocks by cell every step, so neighbours are close in memory; ``ids`` keeps
-each particle's original index for output.
+re-sorts both blocks by cell at every pair-list build (:mod:`pairlist`), so neighbours are
+close in memory; ``ids`` keeps each particle's original index for output.
 
 Precision. Positions stay float64: a 7-digit float32 position in a 10 m tank resolves
 only ~1 micron, and the time integration of x += v*dt with dt ~ 1e-5 s loses steps of

@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import alpha_d, wendland_f
-from .neighbours import NeighbourList, cell_of, strip
+from .neighbours import NeighbourList
 from .settings import Settings
 
 # indices into the constants vector handed to the kernels
@@ -92,8 +92,8 @@ _AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 
 @njit(cache=True, parallel=True)
-def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, start, lo, inv,
-             ncx, ncy, ncz, reach, cst, threads, ace, drho, viscmax, nfluid):
+def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, fluid_halos, off,
+             idx, cst, threads, ace, drho, viscmax, nfluid):
     """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity.
 
     Every pair term is evaluated once and applied to both particles (the pair terms are
@@ -101,9 +101,11 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
     entries b > a (the view's first n entries are the real particles in state order, see
     :mod:`neighbours`), every boundary entry (real, or a halo whose real particle gets the
     reaction mirrored by its flip), and, one-sided, the fluid halos (their real particle
-    sees a's image itself). Boundary targets do not loop: their sums are the reactions of
-    the fluid-boundary pairs. Reactions go to per-thread accumulators (race-free; ``threads``
-    = numba.get_num_threads() of the caller), summed at the end.
+    sees a's image itself): the candidates idx[off[a - nb]:off[a - nb + 1]] of its
+    interaction list (:mod:`pairlist`), of which those within 2h are pairs; view entries
+    from ``fluid_halos`` on are fluid halos. Boundary targets do not loop: their sums are
+    the reactions of the fluid-boundary pairs. Reactions go to per-thread accumulators
+    (race-free; ``threads`` = numba.get_num_threads() of the caller), summed at the end.
 
     Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): particle k weighs m*nw[k], its
     mass per unit meridian area, in the sums of its partners, and continuity takes the
@@ -118,7 +120,6 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
     c0, alpha, d2hc, eta2, gz, fourtakas = cst[C0], cst[ALPHA], cst[DELTA2HC], cst[ETA2], \
         cst[GZ], cst[FOURTAKAS]
     h2x4, invh, ac0 = 4.0 * h * h, 1.0 / h, 2.0 * alpha * c0 * h
-    nc = ncx * ncy * ncz
     n = pos.shape[1]
     # rho^H_b - rho^H_a = hydro*(k_a + k_b)*(z_b - z_a), k = (rho0/rho)^5
     hydro = 0.5 * fourtakas * rho0 * gz / (c0 * c0)
@@ -136,74 +137,66 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, s
         ki = ki * ki * ki * ki * ki  # k_a = (rho0/rho_a)^5
         inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
         ta = xi * inv_xi  # r_a/max(r_a, r_min): 1 beyond r_min
-        ix, iy, iz = cell_of(xi, yi, zi, lo, inv, ncx, ncy, ncz)
         ax = ay = az = dr = vmax = 0.0
         cnt = 0
-        for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
-            for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                c_lo, c_hi = strip(xi, yi, zi, cy, cz, lo, inv, ncx, ncy, h2x4)
-                for blk in range(4):  # real boundary, real fluid, boundary halo, fluid halo
-                    j0 = start[blk * nc + c_lo]
-                    if blk == 1:
-                        j0 = max(j0, i + 1)
-                    fluid = (blk & 1) == 1
-                    for jj in range(j0, start[blk * nc + c_hi]):
-                        j = np.uint64(jj)  # unsigned: no negative-index wraparound per access
-                        dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
-                        r2 = dx * dx + dy * dy + dz * dz
-                        if r2 >= h2x4 or r2 < 1e-18:
-                            continue
-                        f = wendland_f(math.sqrt(r2) * invh, fk)  # F(r)
-                        mj = m * nw[j] if axi else m
-                        vr = (ui - nvel[0, j]) * dx + (vi - nvel[1, j]) * dy \
-                            + (wi - nvel[2, j]) * dz
-                        rhoj = nrho[j]
-                        invrj = 1.0 / rhoj
-                        inv_r2 = 1.0 / (r2 + eta2)
-                        coef = (pi + npres[j]) * invri * invrj  # (p_a + p_b)/(rho_a rho_b)
-                        mu = 0.0
-                        if vr < 0.0:
-                            mu = vr * inv_r2  # mu_ab/h
-                            coef -= ac0 * mu / (rhoi + rhoj)
-                            vmax = max(vmax, -h * mu)
-                        coef *= f
-                        ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
-                        if axi:  # cylindrical divergence (see axisymmetric), for a and for b
-                            lim = 2.0 * (ui - nvel[0, j]) * dx + (wi - nvel[2, j]) * dz
-                            sb = npos[0, j] * inv_xi
-                            ci = (ta * ui - sb * nvel[0, j]) * dx + (ta * wi - sb * nvel[2, j]) * dz \
-                                + (1.0 - ta) * lim
-                            xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]
-                            rb = pos[0, src[j]]
-                            inv_rb = 1.0 / max(rb, rmin)
-                            sa, tb = xa * inv_rb, rb * inv_rb
-                            ck = (sa * ui - tb * nvel[0, j]) * dx + (sa * wi - tb * nvel[2, j]) * dz \
-                                + (1.0 - tb) * lim
-                        ddiff = 0.0
-                        if fluid:
-                            cnt += 1
-                            kj = rho0 * invrj
-                            psi = rhoj - rhoi + hydro * (ki + kj * kj * kj * kj * kj) * dz
-                            ddiff = d2hc * psi * f * r2 * inv_r2
-                        ax -= mj * coef * dx
-                        ay -= mj * coef * dy
-                        az -= mj * coef * dz
-                        dr += mj * (f * ci - ddiff * invrj)
-                        if blk == 3:
-                            continue
-                        k = jj
-                        fx = fy = fz = mi * coef
-                        if blk == 2:  # a boundary halo: its real particle, mirrored
-                            k = src[j]
-                            fx *= flip[0, j]
-                            fy *= flip[1, j]
-                            fz *= flip[2, j]
-                        mine[k, _AX] += fx * dx
-                        mine[k, _AY] += fy * dy
-                        mine[k, _AZ] += fz * dz
-                        mine[k, _DR] += mi * (f * ck + ddiff * invri)
-                        mine[k, _VM] = max(mine[k, _VM], -h * mu)
-                        mine[k, _CNT] += 1.0
+        for e in range(off[i - nb], off[i - nb + 1]):
+            jj = idx[e]
+            j = np.uint64(jj)  # unsigned: no negative-index wraparound per access
+            dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 >= h2x4 or r2 < 1e-18:
+                continue
+            # real boundary, real fluid, boundary halo, fluid halo
+            blk = 0 if jj < nb else (1 if jj < n else (2 if jj < fluid_halos else 3))
+            fluid = (blk & 1) == 1
+            f = wendland_f(math.sqrt(r2) * invh, fk)  # F(r)
+            mj = m * nw[j] if axi else m
+            vr = (ui - nvel[0, j]) * dx + (vi - nvel[1, j]) * dy + (wi - nvel[2, j]) * dz
+            rhoj = nrho[j]
+            invrj = 1.0 / rhoj
+            inv_r2 = 1.0 / (r2 + eta2)
+            coef = (pi + npres[j]) * invri * invrj  # (p_a + p_b)/(rho_a rho_b)
+            mu = min(vr, 0.0) * inv_r2  # mu_ab/h (approaching pairs only; branch-free)
+            coef -= ac0 * mu / (rhoi + rhoj)
+            vmax = max(vmax, -h * mu)
+            coef *= f
+            ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
+            if axi:  # cylindrical divergence (see axisymmetric), for a and for b
+                lim = 2.0 * (ui - nvel[0, j]) * dx + (wi - nvel[2, j]) * dz
+                sb = npos[0, j] * inv_xi
+                ci = (ta * ui - sb * nvel[0, j]) * dx + (ta * wi - sb * nvel[2, j]) * dz \
+                    + (1.0 - ta) * lim
+                xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]
+                rb = pos[0, src[j]]
+                inv_rb = 1.0 / max(rb, rmin)
+                sa, tb = xa * inv_rb, rb * inv_rb
+                ck = (sa * ui - tb * nvel[0, j]) * dx + (sa * wi - tb * nvel[2, j]) * dz \
+                    + (1.0 - tb) * lim
+            ddiff = 0.0
+            if fluid:
+                cnt += 1
+                kj = rho0 * invrj
+                psi = rhoj - rhoi + hydro * (ki + kj * kj * kj * kj * kj) * dz
+                ddiff = d2hc * psi * f * r2 * inv_r2
+            ax -= mj * coef * dx
+            ay -= mj * coef * dy
+            az -= mj * coef * dz
+            dr += mj * (f * ci - ddiff * invrj)
+            if blk == 3:
+                continue
+            k = jj
+            fx = fy = fz = mi * coef
+            if blk == 2:  # a boundary halo: its real particle, mirrored
+                k = src[j]
+                fx *= flip[0, j]
+                fy *= flip[1, j]
+                fz *= flip[2, j]
+            mine[k, _AX] += fx * dx
+            mine[k, _AY] += fy * dy
+            mine[k, _AZ] += fz * dz
+            mine[k, _DR] += mi * (f * ck + ddiff * invri)
+            mine[k, _VM] = max(mine[k, _VM], -h * mu)
+            mine[k, _CNT] += 1.0
         mine[i, _AX] += ax
         mine[i, _AY] += ay
         mine[i, _AZ] += az

@@ -26,6 +26,8 @@ from .generator import Case
 from .integrators import Symplectic, Verlet, cfl_dt
 from .neighbours import CellGrid, Symmetry, build, sort_particles
 from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
+from .pairlist import drift, pair_lists
+from .particles import take_columns
 from .physics import RMIN, constants, interact, pressure, refresh_density
 from .ringexchange import exchange_ring_mass
 from .settings import SERIAL_BELOW, Settings
@@ -63,6 +65,10 @@ class Simulation:
         self._check_planes()
         self.hooks, self.probes = list(hooks), list(probes)
         self.grid = CellGrid.around(*self._domain(domain), s.h, s.cell_reach, s.dim)
+        # pair-list skin [m] (see pairlist); axisymmetric runs rebuild every step (skin 0):
+        # the ring exchange searches the cells of the view directly
+        self.skin = 0.0 if s.axisymmetric else s.neighbour_skin * 2.0 * s.h
+        self.built_pos, self.built_ghosts = np.empty((3, 0)), np.empty((3, 0))  # at the build
         self.integrator = Symplectic(self.particles.n) if s.integrator == "symplectic" \
             else Verlet(self.particles.n, s.verlet_every)
         n = self.particles.n
@@ -93,6 +99,8 @@ class Simulation:
         if isinstance(self.integrator, Symplectic):
             self.integrator.predict(p, self.ace, self.drho, dt, rho0)
             self._run_hooks(self.t + 0.5 * dt, 0.5 * dt)
+            if self.skin > 0.0:  # (skin 0: one cell list for both evaluations of the step)
+                self._neighbour_cells()
             self._evaluate(corrector=True)
             self.integrator.correct(p, self.ace, self.drho, dt, rho0)
         else:
@@ -123,13 +131,48 @@ class Simulation:
             numba.set_num_threads(before)
 
     def _neighbour_cells(self) -> None:
+        """Keep the neighbour view and its pair lists while they hold every pair within 2h
+        (no particle or ghost node has moved more than skin/2 since their build, see
+        :mod:`pairlist`; the particle count is the same), else rebuild them; count the
+        particles outside the grid."""
         p = self.particles
+        if self.skin > 0.0 and self.built_pos.shape == p.pos.shape:
+            moved, ghosts, self.outside = drift(p.pos, self.built_pos, p.ghost, self.built_ghosts,
+                                                p.nb, *self.grid.args()[:-1])
+            if moved + max(moved, ghosts) <= self.skin:
+                return
+        self._rebuild()
+
+    def _rebuild(self, at=None) -> None:
+        """Sort the state by cell, build the neighbour view and its pair lists. ``at``: the
+        (positions, ghost nodes) of the last build of a restored state, whose order is that
+        build's sorted order: the view and lists are rebuilt there, as they were."""
+        p, s = self.particles, self.settings
+        now = None
+        if at is not None:
+            now = p.pos.copy()
+            p.pos[...] = at[0]
         self.outside, perm, start = sort_particles(p, self.grid)
         self.nfluid = self.nfluid[perm]  # the mDBC activity flags carry over
         self.integrator.permute(perm)
         self._group_index = {}
-        self.neighbours = build(p, self.grid, self.settings.h, start, self.periodic,
-                                self.symmetry, self.r_min)
+        self.neighbours = nl = build(p, self.grid, s.h, start, self.periodic, self.symmetry,
+                                     self.r_min, self.skin)
+        self.built_pos = p.pos.copy()
+        self.built_ghosts = p.pos[:, :p.nb] + p.ghost[:, :p.nb] if at is None \
+            else take_columns(at[1], perm[:p.nb])
+        nl.pairs, nl.ghost_pairs = pair_lists(nl, p.n, p.nb, 2.0 * s.h + self.skin,
+                                              self.built_ghosts if s.boundary == "mdbc" else None)
+        if now is not None:
+            p.pos[...] = take_columns(now, perm)
+            nl.refresh(p)
+
+    def cell_slack(self) -> float:
+        """How far [m] a particle may now lie from the cell it is sorted in (its displacement
+        since the last sort): a cell search widens its strips by this much."""
+        p, n = self.particles, self.built_pos.shape[1]
+        pos = p.pos if n == p.n else np.ascontiguousarray(p.pos[:, :n])
+        return drift(pos, self.built_pos, p.ghost, self.built_ghosts, 0, *self.grid.args()[:-1])[0]
 
     def _evaluate(self, corrector: bool = False) -> None:
         """Forces at the current state: view refresh, boundary update, interactions. The
@@ -139,11 +182,11 @@ class Simulation:
         nl.refresh(p)
         refresh_density(nl, p.rho, cst)
         if self.settings.boundary == "mdbc" and (self.settings.mdbc_corrector or not corrector):
-            mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.w, nl.start,
-                         *self.grid.args(), cst, self.settings.dim, p.rho)
+            mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.w,
+                         *nl.ghost_pairs, cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
-                 nl.shift, nl.start, *self.grid.args(), cst, numba.get_num_threads(), self.ace,
+                 nl.shift, nl.fluid_halos, *nl.pairs, cst, numba.get_num_threads(), self.ace,
                  self.drho, self.viscmax, self.nfluid)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
@@ -332,7 +375,8 @@ class Simulation:
 
     def restore(self, state: dict) -> None:
         """Set the state of :meth:`state` (a run built from the same case and settings):
-        the neighbour view is rebuilt from it, then refilled with the saved values."""
+        the neighbour view and pair lists are rebuilt as they were built last (at the saved
+        ``built_pos``), then the view is refilled with the saved values."""
         for name, value in state["particles"].items():
             setattr(self.particles, name, np.array(value) if isinstance(value, np.ndarray) else value)
         for name, value in state["arrays"].items():
@@ -340,8 +384,10 @@ class Simulation:
         for name, value in state["scalars"].items():
             setattr(self, name, value)
         self.integrator.restore(state["integrator"])
+        # the view and pair lists as built at the last build (older checkpoints: at this state)
+        at = (self.built_pos, self.built_ghosts) if "built_pos" in state["arrays"] else None
         with self._threads():
-            self._neighbour_cells()
+            self._rebuild(at)
         entries = self.neighbours.src.shape[0]
         for name, value in state["view"].items():
             if value.shape[-1] not in (1, entries):  # (the 3D runs' unused weights have 1)

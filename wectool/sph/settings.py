@@ -45,6 +45,8 @@ class Settings:
     rho_bounds: tuple = (0.8, 1.2)  # allowed fluid density range, in units of rho0
     dt_collapse: float = 1e-3  # stop when dt falls below this fraction of the first dt
     cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
+    neighbour_skin: float = 0.05  # pair-list skin in units of 2h (see pairlist); 0: the lists
+    # are rebuilt every step (axisymmetric runs always are)
     threads: int | None = None  # numba threads; None: 1 below SERIAL_BELOW particles, else all
     axisymmetric: bool = False  # dim 2 only: x is the radius of rings about the z axis
     ring_diffusion: float = 4.6e-4  # axisymmetric: ring-mass exchange, D = this*h*c0 near the
@@ -60,6 +62,7 @@ class Settings:
         check_range("sph.delta", self.delta, 0.0, 1.0)
         check_range("sph.ring_diffusion", self.ring_diffusion, 0.0, 0.1)
         check_range("sph.cfl", self.cfl, 0.0, 1.0, low_open=True)
+        check_range("sph.neighbour_skin", self.neighbour_skin, 0.0, 1.0)
         for field, value, allowed in (("sph.diffusion", self.diffusion, ("fourtakas", "molteni")),
                                       ("sph.boundary", self.boundary, ("mdbc", "dbc")),
                                       ("sph.integrator", self.integrator, ("symplectic", "verlet"))):

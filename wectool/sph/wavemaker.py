@@ -309,5 +309,6 @@ def elevation(sim, x: float, z, y: float = 0.0) -> float:
     nl = sim.neighbours
     col = np.column_stack([np.full_like(z, x), np.full_like(z, y), z])
     out = np.empty((len(z), 5))
-    interpolate(col, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start, *nl.grid.args(), sim.cst, out)
+    interpolate(col, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start, *nl.grid.args()[:-1],
+                sim.cell_slack(), sim.cst, out)
     return surface_height(out[:, 0], z)
