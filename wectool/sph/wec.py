@@ -74,11 +74,13 @@ SETTLE = 1.0  # [s] of relaxation at rest before t = 0 (Simulation.settle)
 MODES = ("auto", "axisymmetric", "3d")
 KEYS = ("preset", "mode", "dp", "duration", "settle", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
         "checkpoint_every", "checkpoint_wall", "allow_large")
-# Memory of a run: the process (Python, numpy, numba and the loaded kernels: 175 MB peak
-# RSS) plus 754 B per particle, the slope of peak RSS between the radiation tank at dp =
-# 0.1 and 0.06 m (27k and 112k particles; `python benchmarks/sph_memory.py`; 874 B between
-# 0.15 and 0.1 m with --quick), rounded up for the copy a checkpoint restore reads.
-BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1000.0
+# Memory of a run: the process (Python, numpy, numba and the loaded kernels: 177 MB peak
+# RSS) plus 1451 B per particle (754 B before the pair lists of wectool.sph.pairlist: int32
+# candidates, ~170 per particle at h/dp = 2.08), the slope of peak RSS between the
+# radiation tank at dp = 0.1 and 0.06 m (27k and 112k particles; `python
+# benchmarks/sph_memory.py`; 1454 B between 0.15 and 0.1 m with --quick), rounded up for
+# the copy a checkpoint restore reads.
+BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1800.0
 # A checkpoint file: 261 B per particle measured (radiation tank, dp = 0.1 m, 27k
 # particles, 7.1 MB); while one is written the previous one still exists.
 CHECKPOINT_BYTES_PER_PARTICLE = 300.0
