@@ -81,9 +81,10 @@ KEYS = ("preset", "mode", "dp", "duration", "settle", "coefsound", "coefh", "alp
 # benchmarks/sph_memory.py`; 1454 B between 0.15 and 0.1 m with --quick), rounded up for
 # the copy a checkpoint restore reads.
 BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1800.0
-# A checkpoint file: 261 B per particle measured (radiation tank, dp = 0.1 m, 27k
-# particles, 7.1 MB); while one is written the previous one still exists.
-CHECKPOINT_BYTES_PER_PARTICLE = 300.0
+# A checkpoint file: 291 B per particle measured (radiation tank, dp = 0.1 m, 27k
+# particles, 8.0 MB; 261 B before the pair lists' build positions were saved); while one
+# is written the previous one still exists.
+CHECKPOINT_BYTES_PER_PARTICLE = 350.0
 
 
 @dataclass(frozen=True)
