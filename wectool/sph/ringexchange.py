@@ -40,13 +40,16 @@ from .physics import FK
 
 
 @njit(cache=True, parallel=True)
-def ring_exchange_rates(pos, vel, r0, nb, npos, src, start, lo, inv, ncx, ncy, ncz, reach, h, fk,
+def ring_exchange_rates(pos, vel, r0, nb, npos, src, start, lo, inv, ncx, ncy, ncz, slack, h, fk,
                         dp2, r_min, diffusivity, rate, momentum):
     """rate[a] = dr0_a/dt [m/s] and momentum[:, a] = d(r0_a*v_a)/dt [m^2/s^2] (r and z) of
     the fluid particles (a >= nb) from the exchange with their fluid neighbours (real and
-    halo view entries); diffusivity = ring_diffusion*h*c0 [m^2/s]."""
+    halo view entries, which may lie up to ``slack`` [m] from their cells,
+    Simulation.cell_slack); diffusivity = ring_diffusion*h*c0 [m^2/s]."""
     nc = ncx * ncy * ncz
     h2x4, invh = 4.0 * h * h, 1.0 / h
+    rc = 2.0 * h + slack  # cells searched
+    reach = int(math.ceil(rc * inv - 1e-9))
     for i in prange(nb, pos.shape[1]):
         xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
         ri = max(xi, r_min)
@@ -55,7 +58,7 @@ def ring_exchange_rates(pos, vel, r0, nb, npos, src, start, lo, inv, ncx, ncy, n
         acc = du = dw = 0.0
         for cz in range(max(iz - reach, 0), min(iz + reach, ncz - 1) + 1):
             for cy in range(max(iy - reach, 0), min(iy + reach, ncy - 1) + 1):
-                c_lo, c_hi = strip(xi, yi, zi, cy, cz, lo, inv, ncx, ncy, h2x4)
+                c_lo, c_hi = strip(xi, yi, zi, cy, cz, lo, inv, ncx, ncy, rc * rc)
                 for blk in (1, 3):  # real fluid, fluid halo
                     for j in range(start[blk * nc + c_lo], start[blk * nc + c_hi]):
                         dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
@@ -88,11 +91,11 @@ def apply_ring_exchange(r0, vel, nb, rate, momentum, dt):
 
 
 def exchange_ring_mass(sim) -> None:
-    """One time step of ring-mass exchange for the run ``sim`` (after its neighbour view
-    was rebuilt; ``sim.dt`` is the step)."""
+    """One time step of ring-mass exchange for the run ``sim`` (after the step's neighbour
+    update; ``sim.dt`` is the step)."""
     p, s, nl = sim.particles, sim.settings, sim.neighbours
     nl.refresh(p)  # the view's positions (the mirror images across the axis) for this state
-    ring_exchange_rates(p.pos, p.vel, p.r0, p.nb, nl.pos, nl.src, nl.start, *sim.grid.args(), s.h,
-                        sim.cst[FK], s.dp * s.dp, sim.r_min, s.ring_diffusion * s.h * sim.c0,
-                        sim.ring_rate, sim.ring_momentum)
+    ring_exchange_rates(p.pos, p.vel, p.r0, p.nb, nl.pos, nl.src, nl.start, *sim.grid.args()[:-1],
+                        sim.cell_slack(), s.h, sim.cst[FK], s.dp * s.dp, sim.r_min,
+                        s.ring_diffusion * s.h * sim.c0, sim.ring_rate, sim.ring_momentum)
     apply_ring_exchange(p.r0, p.vel, p.nb, sim.ring_rate, sim.ring_momentum, sim.dt)

@@ -65,9 +65,7 @@ class Simulation:
         self._check_planes()
         self.hooks, self.probes = list(hooks), list(probes)
         self.grid = CellGrid.around(*self._domain(domain), s.h, s.cell_reach, s.dim)
-        # pair-list skin [m] (see pairlist); axisymmetric runs rebuild every step (skin 0):
-        # the ring exchange searches the cells of the view directly
-        self.skin = 0.0 if s.axisymmetric else s.neighbour_skin * 2.0 * s.h
+        self.skin = s.neighbour_skin * 2.0 * s.h  # pair-list skin [m] (see pairlist)
         self.built_pos, self.built_ghosts = np.empty((3, 0)), np.empty((3, 0))  # at the build
         self.integrator = Symplectic(self.particles.n) if s.integrator == "symplectic" \
             else Verlet(self.particles.n, s.verlet_every)
