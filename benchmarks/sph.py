@@ -59,6 +59,13 @@ wasted) or a tighter candidate set (finer cells cost more strip set-ups than the
 cell_reach = 3, 1.9 candidates per neighbour, ran 1.25x slower). mDBC adds one corrected
 interpolation per active boundary particle (32k at 300k particles, ~127 fluid neighbours
 each, 4.1 M pairs), done in the symplectic predictor only (as DualSPHysics' default).
+
+Since then the kernels walk Verlet pair lists (wectool.sph.pairlist: radius 2h + skin,
+skin 0.05*2h, ~1.2 candidates per pair instead of the strips' 2.52; built from the strips
+again when a particle has moved skin/2, every ~37 steps in Case004's waves, sooner in a
+dam break). ``--quick --threads 1`` before/after (load 1.2-1.3): 3D DBC 100k 1.49 -> 2.43
+M/s, mDBC 1.20 -> 1.87 M/s, 2D 19k 3.03 -> 5.20 M/s. ``sph_3d_candidates_per_neighbour``
+is that of the strips, which now only build the lists.
 """
 
 from __future__ import annotations
