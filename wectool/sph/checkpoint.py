@@ -113,8 +113,9 @@ def restore(sim, path) -> dict:
 
     At the same number of numba threads the restored run is bit-identical to the
     uninterrupted one (tests: the radiation tank with 1 thread, a 2D flume with 1 and 2):
-    the state is the sorted state after the last step, which the stable cell sort leaves
-    in place, and the neighbour view is rebuilt with the same halos and refilled with the
+    the state is in the order of the last pair-list build, whose positions it holds
+    (``built_pos``): the stable cell sort of those leaves it in place, and the neighbour
+    view and pair lists are rebuilt there with the same halos, then refilled with the
     saved values. At another thread count the pair sums are added in another order (the
     interaction kernel's per-thread partial sums), so the run differs from the
     uninterrupted one in the last bits from the first step on, as any two runs at

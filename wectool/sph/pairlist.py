@@ -3,10 +3,11 @@
 The cell strips of :mod:`neighbours` offer ~2.5 candidates per neighbour within 2h. The
 lists here are built from them with the radius 2h + skin and hold ~(1 + skin/2h)^3
 candidates per neighbour. Two points at least 2h + skin apart at the build are still at
-least 2h apart while neither has moved more than skin/2, so a list holds every pair within
-2h until the largest displacement since its build (particles, and mDBC ghost nodes for
-the ghost list) exceeds skin/2; the runner then re-sorts the particles by cell and builds
-view and lists anew (:func:`drift` measures the displacement). In between, the particle
+least 2h apart while their displacements since the build sum to at most skin, so a list
+holds every pair within 2h while d + max(d, g) <= skin, d and g the largest displacement
+of a particle and of an mDBC ghost node (the ghost list's query points) since the build
+(:func:`drift`). The runner checks this before every force evaluation; when it fails it
+re-sorts the particles by cell and builds view and lists anew. In between, the particle
 order stays as sorted at the build and the view is refilled with the current state
 (halo images of the current positions; the halos were taken within 2h + skin of their
 planes). The kernels test r < 2h themselves: the pairs they evaluate are those of a cell
@@ -14,8 +15,8 @@ search of the current positions, only the summation order differs (the order of 
 sort).
 
 Lists are CSR in view indices (``off`` int64, ``idx`` int32), each target's entries in the
-strip order of a cell search (z row, y row, block, index), so that with skin 0 and a
-build at every step the sums are those of a direct cell search bit for bit:
+strip order of a cell search (z row, y row, block, index), so that with skin 0 (a build
+before every evaluation) the sums are those of a direct cell search bit for bit:
 
   interaction list  fluid target a = nb .. n-1 -> the entries :func:`physics.interact` pairs
                     it with: every boundary entry (real and halo), the real fluid b > a,

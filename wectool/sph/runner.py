@@ -1,8 +1,10 @@
 """The SPH run: a time step as a short sequence of named kernels.
 
-    step:  neighbour cells (sort by cell, halos, cell starts)
+    step:  neighbour cells (displacement check; past the skin: sort by cell, halos, cell
+           starts, pair lists, see pairlist)
            evaluate  = refresh view -> boundary update (mDBC) -> interactions -> forces
-           integrate (symplectic: predict, hooks, evaluate, correct; Verlet: one update)
+           integrate (symplectic: predict, hooks, neighbour cells, evaluate, correct;
+           Verlet: one update)
            hooks (moving boundaries, bodies, damping zones) -> stability checks
 
 Hooks are callables ``hook(sim, t, dt)`` run after every position update (also after the
@@ -97,8 +99,7 @@ class Simulation:
         if isinstance(self.integrator, Symplectic):
             self.integrator.predict(p, self.ace, self.drho, dt, rho0)
             self._run_hooks(self.t + 0.5 * dt, 0.5 * dt)
-            if self.skin > 0.0:  # (skin 0: one cell list for both evaluations of the step)
-                self._neighbour_cells()
+            self._neighbour_cells()
             self._evaluate(corrector=True)
             self.integrator.correct(p, self.ace, self.drho, dt, rho0)
         else:
@@ -134,7 +135,7 @@ class Simulation:
         :mod:`pairlist`; the particle count is the same), else rebuild them; count the
         particles outside the grid."""
         p = self.particles
-        if self.skin > 0.0 and self.built_pos.shape == p.pos.shape:
+        if self.built_pos.shape == p.pos.shape:
             moved, ghosts, self.outside = drift(p.pos, self.built_pos, p.ghost, self.built_ghosts,
                                                 p.nb, *self.grid.args()[:-1])
             if moved + max(moved, ghosts) <= self.skin:

@@ -46,7 +46,7 @@ class Settings:
     dt_collapse: float = 1e-3  # stop when dt falls below this fraction of the first dt
     cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
     neighbour_skin: float = 0.05  # pair-list skin in units of 2h (see pairlist); 0: the lists
-    # are rebuilt every step
+    # are rebuilt before every force evaluation
     threads: int | None = None  # numba threads; None: 1 below SERIAL_BELOW particles, else all
     axisymmetric: bool = False  # dim 2 only: x is the radius of rings about the z axis
     ring_diffusion: float = 4.6e-4  # axisymmetric: ring-mass exchange, D = this*h*c0 near the
