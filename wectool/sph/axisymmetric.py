@@ -102,6 +102,19 @@ s; a hoop term -nu*u/r^2 with the artificial viscosity's nu = alpha*h*c0/8, from
 7.1 s: the heavy rings grew as without it (12 with w > 1.5 at 7 s, 13 without); the
 difference form without the blend (from the disturbed state at 5.0 s) still had 4 m/s on
 the axis at 5.3 s (it makes a particle on the axis incompressible).
+
+Kept with the exchange: rings heavier than w = 2 split in two along the axis
+(:mod:`ringsplit`), so no ring stays heavy. Case130 at dp 0.04 m through `wectool run`
+now runs the whole 26 s (17 splits, 7303 -> 7320 particles; d1_z 0.902, d1_v 0.906
+against the Cummins/BEM model); from rest without settling the same scene left the tank
+at 20.5 s (a jet down the axis into the floor from 16.5 s; the exchange alone had gone
+through 26 s there): the axis is still where these runs fail first. Tried and not kept:
+the momentum equation's z component in the form that makes the ring forces of a pair
+equal and opposite (z momentum conserved exactly: m*w_b*((r~_b/r~_a)*p_a + p_b)/(rho_a
+rho_b), with the matching continuity sb*(w_a - w_b)*dz): the still water of the axis
+test reached 1 m/s near the axis (limit 0.038 m/s), with or without the matching
+continuity; the factor r~_b/r~_a, up to ~5 within 2h of the axis, amplifies the
+background pressure's zeroth-order term there.
 """
 
 from __future__ import annotations

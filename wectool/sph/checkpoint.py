@@ -122,7 +122,9 @@ def restore(sim, path) -> dict:
     different thread counts do.
     """
     state = load(path)
-    if state["particles"]["rho"].shape[0] != sim.particles.n:
+    saved_n = state["particles"]["rho"].shape[0]
+    splits = sim.settings.axisymmetric and sim.settings.ring_split > 0.0  # the count grows
+    if saved_n < sim.particles.n or (saved_n > sim.particles.n and not splits):
         raise SceneError("--resume", f"{path} holds {state['particles']['rho'].shape[0]} particles; "
                          f"this run has {sim.particles.n}: the scene changed since the checkpoint")
     saved = state.get("hooks", {})

@@ -50,6 +50,10 @@ class Symplectic:
         self.pos0, self.vel0 = take_columns(self.pos0, perm), take_columns(self.vel0, perm)
         self.rho0 = self.rho0[perm]
 
+    def grow(self, parents) -> None:
+        """Particles were appended as copies of ``parents``: scratch for the new count."""
+        self.__init__(self.rho0.shape[0] + len(parents))
+
     def state(self) -> dict:
         """Checkpoint state: none (pos0, vel0, rho0 are scratch within a step)."""
         return {}
@@ -108,6 +112,12 @@ class Verlet:
         if self.vel_old is not None:
             self.vel_old = np.ascontiguousarray(self.vel_old[:, perm])
             self.rho_old = self.rho_old[perm]
+
+    def grow(self, parents) -> None:
+        """Particles were appended as copies of ``parents``: so is their v^{n-1}, rho^{n-1}."""
+        if self.vel_old is not None:
+            self.vel_old = np.ascontiguousarray(np.concatenate([self.vel_old, self.vel_old[:, parents]], 1))
+            self.rho_old = np.concatenate([self.rho_old, self.rho_old[parents]])
 
     def state(self) -> dict:
         """Checkpoint state: the step count and v^{n-1}, rho^{n-1} (None before step 1)."""

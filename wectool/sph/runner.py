@@ -32,6 +32,7 @@ from .pairlist import drift, pair_lists
 from .particles import take_columns
 from .physics import RMIN, constants, interact, pressure, refresh_density
 from .ringexchange import exchange_ring_mass
+from .ringsplit import split_heavy_rings
 from .settings import SERIAL_BELOW, Settings
 from .stability import check_fixed_dt, check_step
 
@@ -109,6 +110,8 @@ class Simulation:
         self._run_hooks(self.t, dt)
         self._wrap_periodic()
         self._reflect_symmetry()
+        if self.settings.axisymmetric and self.settings.ring_split > 0.0:
+            split_heavy_rings(self)
         self._neighbour_cells()
         if self.settings.axisymmetric and self.settings.ring_diffusion > 0.0:
             exchange_ring_mass(self)
@@ -128,6 +131,16 @@ class Simulation:
             yield
         finally:
             numba.set_num_threads(before)
+
+    GROWN = ("ace", "drho", "viscmax", "nfluid", "ring_rate", "ring_momentum")  # per particle
+
+    def grow(self, parents) -> None:
+        """Particles were appended to the state as copies of ``parents`` (ring splitting):
+        the run's per-particle arrays and the integrator's grow with them."""
+        for name in self.GROWN:
+            a = getattr(self, name)
+            setattr(self, name, np.ascontiguousarray(np.concatenate([a, a[..., parents]], axis=-1)))
+        self.integrator.grow(parents)
 
     def _neighbour_cells(self) -> None:
         """Keep the neighbour view and its pair lists while they hold every pair within 2h
@@ -376,12 +389,15 @@ class Simulation:
         """Set the state of :meth:`state` (a run built from the same case and settings):
         the neighbour view and pair lists are rebuilt as they were built last (at the saved
         ``built_pos``), then the view is refilled with the saved values."""
+        n_built = self.particles.n
         for name, value in state["particles"].items():
             setattr(self.particles, name, np.array(value) if isinstance(value, np.ndarray) else value)
         for name, value in state["arrays"].items():
             setattr(self, name, np.array(value))
         for name, value in state["scalars"].items():
             setattr(self, name, value)
+        if self.particles.n > n_built:  # rings were split (ringsplit): scratch for the count
+            self.integrator.grow(np.zeros(self.particles.n - n_built, np.int64))
         self.integrator.restore(state["integrator"])
         # the view and pair lists as built at the last build (older checkpoints: at this state)
         at = (self.built_pos, self.built_ghosts) if "built_pos" in state["arrays"] else None

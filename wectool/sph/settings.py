@@ -51,6 +51,8 @@ class Settings:
     axisymmetric: bool = False  # dim 2 only: x is the radius of rings about the z axis
     ring_diffusion: float = 4.6e-4  # axisymmetric: ring-mass exchange, D = this*h*c0 near the
     # axis (see ringexchange; 0 switches it off)
+    ring_split: float = 2.0  # axisymmetric: a fluid ring with w = r0/r above this splits in two
+    # (see ringsplit; 0 switches it off)
 
     def __post_init__(self):
         if self.dim not in (2, 3):
@@ -61,6 +63,8 @@ class Settings:
         check_range("sph.alpha", self.alpha, 0.0, 1.0)
         check_range("sph.delta", self.delta, 0.0, 1.0)
         check_range("sph.ring_diffusion", self.ring_diffusion, 0.0, 0.1)
+        if self.ring_split != 0.0:
+            check_range("sph.ring_split", self.ring_split, 1.5, None)
         check_range("sph.cfl", self.cfl, 0.0, 1.0, low_open=True)
         check_range("sph.neighbour_skin", self.neighbour_skin, 0.0, 1.0)
         for field, value, allowed in (("sph.diffusion", self.diffusion, ("fourtakas", "molteni")),
