@@ -85,13 +85,10 @@ def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro, mode
 def test_case130_quick_against_linear_model(tmp_path):
     """Case130 (800 N, 0.60 Hz forced heave) at the quick preset against the Cummins model
     with BEM coefficients (the study: d1 = 0.96 for z and v against experiment at dp = 3 cm)."""
-    from dataclasses import replace
-
     scene = wectool.load_scene(EXAMPLES / "case130_radiation.toml")
-    # measured at this preset: fluid density left [0.8, 1.2] rho0 at t = 9.29 s (2026-12-14), at
-    # 14.4 s after the near-axis divergence fix and at 18.75 s with the ring-mass exchange (heavy
-    # rings on the axis, see wectool.sph.axisymmetric)
-    scene = replace(scene, sph={**scene.sph, "duration": 9.0})
+    # the whole 26 s since the ring splitting (before: stopped at 9.29 s, then 14.4 s after the
+    # near-axis divergence fix and 18.75 s with the ring-mass exchange; see wectool.sph.axisymmetric).
+    # Measured: d1_z 0.902, d1_v 0.906, heave 0.0965 m vs 0.115 m linear
     h5, _ = run_scene(scene, tmp_path, progress=False)
     attrs = read_series(h5)["attrs"]
     paper = json.loads(REFERENCE.read_text())["radiation_monochromatic_case130_mask3"]["runs"][0]
@@ -102,14 +99,13 @@ def test_case130_quick_against_linear_model(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured once (12 s run, 59,840 particles): 359 N vs BEM 291 N (+23 %) over the "
-                   "comparison window 7.7-12 s, d1 0.768; 298 N (+2 %) over 6.2-8.1 s, before the float's "
-                   "scattered waves come back from the side mirror plane and the force grows to ~380 N",
-                   strict=False)
 def test_case004_quick_force_against_bem_excitation(tmp_path):
     """Case004 (float held fixed in regular waves H = 0.09 m, T = 1.54 s) in the 3D wave
     tank at the quick preset: the vertical wave force's first harmonic within 15 % of the
-    BEM excitation force (the study: d1 = 0.89 against experiment at dp = 3 cm)."""
+    BEM excitation force (the study: d1 = 0.89 against experiment at dp = 3 cm). Measured
+    with the 1.2 m transverse damping strip (59,840 particles, comparison window 7.66-12 s):
+    294.3 N vs BEM 290.8 N (+1.2 %), d1 0.82 (7.66-15 s: 297.9 N, +2.4 %); with the former
+    0.4 m strip 359 N (+23 %, the float's scattered waves back from the side mirror plane)."""
     scene = wectool.load_scene(EXAMPLES / "case004_fixed.toml")
     h5, _ = run_scene(scene, tmp_path, progress=False)
     attrs = read_series(h5)["attrs"]

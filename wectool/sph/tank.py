@@ -45,7 +45,14 @@ from .settings import Settings
 
 RADIATION_DEPTH, RADIATION_PLAN = 1.5, 7.2  # [m], the study's tank
 SIDE_DAMPING, BOTTOM_DAMPING = 0.60, 0.20  # [m]
-WAVE_WIDTH, TRANSVERSE_DAMPING = 5.23, 0.40  # [m], the study's wave tank
+# the study's wave-tank width [m], and the strip [m] that damps the transverse velocity at
+# its side (the mirror plane y = width/2). The float's scattered waves stand between the
+# float and the mirror with their v_y node at the plane, where a strip narrower than a
+# quarter wavelength barely acts: with 0.40 m (the study's periodic-side strip) they came
+# back and Case004's quick-preset force was 359 N against 291 N from the BEM (+23 %, window
+# 7.7-12 s, +2 % over 6.2-8.1 s before they returned); with 1.2 m, a third of the 3.7 m
+# wavelength, 294.3 N (+1.2 %, 7.66-12 s; 297.9 N to 15 s). The incident wave has no v_y and passes.
+WAVE_WIDTH, TRANSVERSE_DAMPING = 5.23, 1.20
 # axisymmetric radiation tank: (diameter, side damping, bottom damping) [m]; see the module doc
 AXISYMMETRIC_TANK = (14.4, 2.4, 0.0)
 

@@ -32,7 +32,7 @@ The [sph] table of the scene (validated here): preset ("quick" | "paper"), mode 
 relaxation at rest before t = 0 (default 1; :meth:`Simulation.settle`), coefsound, coefh,
 alpha, cfl, every [s] (output interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
 checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what the
-table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s;
+table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s, 12 s in waves;
 axisymmetric quick: dp 0.04 m, coefsound 10, coefh 1.0, the whole duration; paper: dp
 0.02 m in 3D, 0.03 m axisymmetric).
 """
@@ -53,7 +53,8 @@ from ..errors import InstabilityError, SceneError, check_range
 from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
 
-# quick: coarse (at most 10 s simulated in 3D, 15 s in waves; the whole run in the cheap
+# quick: coarse (at most 10 s simulated in 3D, 12 s in waves: the float's comparison window
+# opens after ~7 s, when the wave front has arrived; the whole run in the cheap
 # axisymmetric mode); paper: the study's dp. 3D quick uses coefsound 6 and h/dp = 1.73
 # (coefh 1.0): with coefsound 3 the water is compressed 8.5 % at the floor of the 2 m wave
 # tank and its bottom rows sank into the floor near the paddle and under the float until
@@ -140,7 +141,7 @@ def options(scene) -> SphOptions:
     axi = axisymmetric_mode(scene, mode)
     base = (AXISYMMETRIC_PRESETS if axi else PRESETS)[preset]
     dp = check_range("sph.dp", raw.get("dp", base["dp"]), 0.002, 0.5)
-    longest = base["max_duration"] * (1.5 if scene.waves is not None else 1.0)  # waves must arrive
+    longest = base["max_duration"] * (1.2 if scene.waves is not None else 1.0)  # waves must arrive
     duration = raw.get("duration", min(scene.run.duration, longest))
     duration = check_range("sph.duration", duration, 0.0, 1e5, low_open=True)
     threads = raw.get("threads")
