@@ -105,16 +105,20 @@ the axis at 5.3 s (it makes a particle on the axis incompressible).
 
 Kept with the exchange: rings heavier than w = 2 split in two along the axis
 (:mod:`ringsplit`), so no ring stays heavy. Case130 at dp 0.04 m through `wectool run`
-now runs the whole 26 s (17 splits, 7303 -> 7320 particles; d1_z 0.902, d1_v 0.906
-against the Cummins/BEM model); from rest without settling the same scene left the tank
-at 20.5 s (a jet down the axis into the floor from 16.5 s; the exchange alone had gone
-through 26 s there): the axis is still where these runs fail first. Tried and not kept:
-the momentum equation's z component in the form that makes the ring forces of a pair
-equal and opposite (z momentum conserved exactly: m*w_b*((r~_b/r~_a)*p_a + p_b)/(rho_a
-rho_b), with the matching continuity sb*(w_a - w_b)*dz): the still water of the axis
-test reached 1 m/s near the axis (limit 0.038 m/s), with or without the matching
-continuity; the factor r~_b/r~_a, up to ~5 within 2h of the axis, amplifies the
-background pressure's zeroth-order term there.
+then ran the whole 26 s once (17 splits, 7303 -> 7320 particles; d1_z 0.902, d1_v 0.906
+against the Cummins/BEM model), but after the pair lists (:mod:`pairlist`) changed the
+summation order it stopped at 18.46 s (a particle through the floor on the axis; d1_z
+0.901 up to there): which of the two a run does is decided by round-off. From rest
+without settling the same scene left the tank at 20.5 s (a jet down the axis into the
+floor from 16.5 s; the exchange alone had gone through 26 s there), and at dp 0.03 m a
+particle left the tank at 14.5 s (was 13.56 s; 104 splits, 12516 -> 12620 particles, the
+step falling from 2.2e-4 to 1.4e-4 s in the last 0.1 s; d1_z 0.918 up to there): the axis
+is still where these runs fail first. Tried and not kept: the momentum equation's z
+component in the form that makes the ring forces of a pair equal and opposite (z momentum
+conserved exactly: m*w_b*((r~_b/r~_a)*p_a + p_b)/(rho_a rho_b), with the matching
+continuity sb*(w_a - w_b)*dz): the still water of the axis test reached 1 m/s near the
+axis (limit 0.038 m/s), with or without the matching continuity; the factor r~_b/r~_a, up
+to ~5 within 2h of the axis, amplifies the background pressure's zeroth-order term there.
 """
 
 from __future__ import annotations

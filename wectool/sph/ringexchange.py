@@ -10,8 +10,9 @@ r0 = 0.1-0.3 m to r = 0.02-0.1 m and the column on the axis fills with heavy rin
 5 after 13 s of Case130, dp 0.03 m), each pushing its light neighbours w times harder than
 they push it, until fluid is pressed into the float's bottom there (the failure of the
 Case130 runs at 13.6-14.4 s without this exchange; with it the dp 0.04 m run goes to
-18.75 s, where a cluster of heavy rings on the axis, w = 3-10, still breaks it; with the
-ring splitting of :mod:`ringsplit` as well it runs the 26 s: see :mod:`axisymmetric`).
+18.75 s, where a cluster of heavy rings on the axis, w = 3-10, still breaks it; the ring
+splitting of :mod:`ringsplit` removes such clusters, but jets on the axis still stop some
+runs: see :mod:`axisymmetric`).
 
 The exchange diffuses w between fluid neighbours and conserves the total mass exactly (to
 round-off): a pair (a, b) trades ring radius at the rate
