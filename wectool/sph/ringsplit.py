@@ -11,16 +11,19 @@ between neighbours but cannot lighten a cluster of heavy rings.
 
 So a fluid ring whose w exceeds ``ring_split`` (2 by default) is split into two rings of
 half its mass (r0/2 each, so w/2 each) with its density and velocity: mass, momentum and
-the mass-weighted centre of the pair are those of the parent, the density field (so the
-pressure) is unchanged and the kernel sums change only at second order in the offset.
+the mass-weighted centre of the pair are those of the parent, and so are the particles'
+densities (so the pressures); the kernel sums around it are smoothed over the children's
+offset (~h/2), the heavy ring's peak spread over two.
 The two sit at z +- d above and below the parent, d = (dp/2)*sqrt(w/2) (for w = 2 the
 children are dp apart, the spacing of rings of w = 1): along the axis, as a real ring
 carried towards it is stretched. (Not radially: children at r +- d would have weights
 (r0/2)/(r +- d), whose sum exceeds w by (d/r)^2, 8 % of the meridian density at r = 3.5 d,
 where heavy rings are.) They split only if both children lie at least ``CLEARANCE*dp``
 from every other particle and from the axis' mirror images; a ring without room waits for
-a later step. The particle count grows by one per split; new particles take the next free
-ids, after all existing ones.
+a later step. The room is looked up over all particles for each ring above ``ring_split``
+only (a few per step), not through the cell lists: a split comes before the step's
+neighbour build, which sorts the new particles in. The particle count grows by one per
+split; new particles take the next free ids, after all existing ones.
 """
 
 from __future__ import annotations
