@@ -85,10 +85,9 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     fast model and SPH over the comparison window (after the wave front has arrived). The
     published figures are a sanity bound here (30 %): the quick preset's 0.11 m wave is 1.1 dp
     high, the study's run is at dp = 0.02 m. Measured with the 1.2 m transverse damping strip
-    (12 s run, window 7.9-12.0 s, a correction of b_f = 714 N s/m from these Case130 runs):
-    heave 0.0230 m (+15 %), actuator force 181 N (+13 %), the corrected model 0.0228 m and
-    178 N; d1 z 0.847 -> 0.897, v 0.832 -> 0.884 (with the 0.4 m strip: 0.0247 m, 194 N;
-    z 0.809 -> 0.839, v 0.821 -> 0.844)."""
+    (this test at b976a79: 12 s run, window 7.85-12.0 s): heave 0.0230 m (+15 %), actuator
+    force 181 N (+13 %); d1 z 0.843 -> 0.890, v 0.837 -> 0.889 (with the 0.4 m strip: 0.0247
+    m, 194 N; z 0.809 -> 0.839, v 0.821 -> 0.844)."""
     corr, _ = correction
     scene = load_scene(ROOT / "examples" / "case149_closed_loop.toml")
     hydro = scene_hydro(scene)
