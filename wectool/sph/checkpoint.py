@@ -125,7 +125,7 @@ def restore(sim, path) -> dict:
     saved_n = state["particles"]["rho"].shape[0]
     splits = sim.settings.axisymmetric and sim.settings.ring_split > 0.0  # the count grows
     if saved_n < sim.particles.n or (saved_n > sim.particles.n and not splits):
-        raise SceneError("--resume", f"{path} holds {state['particles']['rho'].shape[0]} particles; "
+        raise SceneError("--resume", f"{path} holds {saved_n} particles; "
                          f"this run has {sim.particles.n}: the scene changed since the checkpoint")
     saved = state.get("hooks", {})
     for k, hook in enumerate(sim.hooks):

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .particles import Particles, take_columns
+from .particles import Particles, append_copies, take_columns
 
 
 def cfl_dt(ace_fluid: np.ndarray, viscmax: np.ndarray, h: float, c0: float, cfl: float) -> float:
@@ -116,8 +116,8 @@ class Verlet:
     def grow(self, parents) -> None:
         """Particles were appended as copies of ``parents``: so is their v^{n-1}, rho^{n-1}."""
         if self.vel_old is not None:
-            self.vel_old = np.ascontiguousarray(np.concatenate([self.vel_old, self.vel_old[:, parents]], 1))
-            self.rho_old = np.concatenate([self.rho_old, self.rho_old[parents]])
+            self.vel_old = append_copies(self.vel_old, parents)
+            self.rho_old = append_copies(self.rho_old, parents)
 
     def state(self) -> dict:
         """Checkpoint state: the step count and v^{n-1}, rho^{n-1} (None before step 1)."""

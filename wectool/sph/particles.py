@@ -38,6 +38,11 @@ def take_columns(a, perm):
     return out
 
 
+def append_copies(a: np.ndarray, parents: np.ndarray) -> np.ndarray:
+    """a with copies of its last-axis entries ``parents`` appended (a new contiguous array)."""
+    return np.ascontiguousarray(np.concatenate([a, a[..., parents]], axis=-1))
+
+
 @dataclass
 class Particles:
     """Per-particle state. ``mass`` is common to all particles: rho0*dp^dim [kg].
@@ -82,6 +87,12 @@ class Particles:
         for name in ("rho", "group", "ids", "r0"):
             if getattr(self, name) is not None:
                 setattr(self, name, getattr(self, name)[perm])
+
+    def append(self, parents: np.ndarray) -> None:
+        """Append copies of the particles ``parents`` (fluid: the copies end the fluid block)."""
+        for name in ("pos", "vel", "ghost", "ref", "rho", "group", "ids", "r0"):
+            if getattr(self, name) is not None:
+                setattr(self, name, append_copies(getattr(self, name), parents))
 
     def in_group(self, group: int) -> np.ndarray:
         """Indices of the particles of one group (current order)."""

@@ -89,9 +89,7 @@ def split_heavy_rings(sim) -> int:
     k = parents.shape[0]
     if k == 0:
         return 0
-    for name in ("pos", "vel", "ghost", "ref", "rho", "group", "ids", "r0"):
-        a = getattr(p, name)
-        setattr(p, name, np.ascontiguousarray(np.concatenate([a, a[..., parents]], axis=-1)))
+    p.append(parents)
     new = np.arange(p.n - k, p.n)
     p.ids[new] = p.ids.max() + 1 + np.arange(k)
     p.r0[parents] *= 0.5

@@ -29,7 +29,7 @@ from .integrators import Symplectic, Verlet, cfl_dt
 from .neighbours import CellGrid, Symmetry, build, sort_particles
 from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
 from .pairlist import drift, pair_lists
-from .particles import take_columns
+from .particles import append_copies, take_columns
 from .physics import RMIN, constants, interact, pressure, refresh_density
 from .ringexchange import exchange_ring_mass
 from .ringsplit import split_heavy_rings
@@ -138,8 +138,7 @@ class Simulation:
         """Particles were appended to the state as copies of ``parents`` (ring splitting):
         the run's per-particle arrays and the integrator's grow with them."""
         for name in self.GROWN:
-            a = getattr(self, name)
-            setattr(self, name, np.ascontiguousarray(np.concatenate([a, a[..., parents]], axis=-1)))
+            setattr(self, name, append_copies(getattr(self, name), parents))
         self.integrator.grow(parents)
 
     def _neighbour_cells(self) -> None:
