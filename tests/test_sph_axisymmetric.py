@@ -155,12 +155,22 @@ def _scene_run(tmp_path, name, **tables):
 
 def test_float_released_at_design_draft_stays(tmp_path):
     """Buoyancy: the WaveBot released at rest at its design draft (free in heave, no force)
-    stays there: mean heave drift below dp/2 over 5 s."""
+    stays there: mean heave drift below dp/2 over 5 s, with the particle hull as it is
+    (trim off). Ballasted to its draft from the load at rest (trim on, the default) it
+    stays within dp/10, and the ballast is a small part of its weight: the particle hull
+    displaces the Device's mass to within 3 %."""
     dp = 0.08
-    s = _scene_run(tmp_path, "rest", force={"amplitude": 0.0}, run={"duration": 5.0},
-                   sph={"dp": dp, "every": 0.05})
-    assert abs(s["heave"].mean()) < dp / 2, s["heave"].mean()
-    assert np.abs(s["heave"]).max() < dp, np.abs(s["heave"]).max()
+    raw = _scene_run(tmp_path, "rest", force={"amplitude": 0.0}, run={"duration": 5.0},
+                     sph={"dp": dp, "every": 0.05, "trim": False})
+    assert abs(raw["heave"].mean()) < dp / 2, raw["heave"].mean()
+    assert np.abs(raw["heave"]).max() < dp, np.abs(raw["heave"]).max()
+    trimmed = _scene_run(tmp_path, "trimmed", force={"amplitude": 0.0}, run={"duration": 5.0},
+                         sph={"dp": dp, "every": 0.05})
+    trim, weight = trimmed["attrs"]["trim_body"], 858.0 * 9.81
+    print(f"rest at dp {dp:g} m: mean heave {raw['heave'].mean() * 1e3:.2f} mm untrimmed, "
+          f"{trimmed['heave'].mean() * 1e3:.2f} mm with the trim {trim:+.1f} N ({100 * trim / weight:+.2f} %)")
+    assert abs(trim) < 0.03 * weight
+    assert abs(trimmed["heave"].mean()) < dp / 10, trimmed["heave"].mean()
 
 
 @pytest.mark.slow

@@ -10,13 +10,21 @@ over its particles k of the fluid-interaction accelerations (gravity excluded),
 
     F = sum_k m*dv_k/dt,   T = sum_k (x_k - X) x m*dv_k/dt,
 
-and the body obeys  M dV/dt = F/fraction - M*g*e_z + F_ext*e_z,
+and the body obeys  M dV/dt = F/fraction - M*g*e_z + (F_ext + F_trim)*e_z,
 I_w dW/dt = T - W x (I_w W)  (I_w = R I R^T), restricted to its free degrees of freedom.
 ``fraction`` is the part of the body inside the simulated domain (1/4 for a quarter
 domain cut by two symmetry planes): the fluid force on that part, divided by it, is the
 force on the whole body. ``F_ext`` is the sum of the external heave forces
 ``f.force(t, z, v)`` (the shared PTO objects: a closed-loop PIController evaluated from
 the instantaneous heave z and velocity v, or a prescribed open-loop signal).
+
+``F_trim`` ballasts the body to its design draft, as a model is ballasted in a tank: a
+particle hull is a staircase of dp-sized particles and its buoyancy at the design draft
+differs from the Device's displaced mass by a few per cent at a coarse dp (Case149 at
+dp = 0.1 m: the fluid carries 8610 N of the 8417 N weight, so the free float rose 7 mm
+before the first wave arrived). :meth:`RigidBody.trim_to` sets F_trim = M*g - F_z from
+the mean heave load at rest on the body held at its design position
+(:meth:`Simulation.settle`); it is 0 unless set, and the recorded ``pto_force`` leaves it out.
 
 The body is a runner hook and follows the fluid's scheme: at the symplectic predictor
 (hook time t + dt/2) X^{n+1/2} = X^n + dt/2 V^n, V^{n+1/2} = V^n + dt/2 A(F^n); at the
@@ -187,6 +195,7 @@ class RigidBody:
     gravity: float = 9.81
     dim: int = 3
     prescribed: tuple[Callable, Callable] | None = None
+    trim: float = 0.0  # [N] in +z, see the module doc
     # state (world frame): CoG position, velocity, rotation, angular velocity
     X: np.ndarray = field(init=False)
     V: np.ndarray = field(init=False)
@@ -240,13 +249,24 @@ class RigidBody:
     def accelerations(self, t: float):
         """(dV/dt, dW/dt) [m/s^2, rad/s^2] at time t from the current fluid load."""
         f = self.fluid_force / self.fraction
-        f = f + np.array([0.0, 0.0, self.external_force(t) - self.mass * self.gravity])
+        f = f + np.array([0.0, 0.0, self.external_force(t) + self.trim - self.mass * self.gravity])
         a = self.lin * f / self.mass
         if not self.ang.any():
             return a, np.zeros(3)
         iw = self.R @ self.inertia @ self.R.T
         alpha = np.linalg.solve(iw, self.fluid_moment - np.cross(self.W, iw @ self.W))
         return a, self.ang * alpha
+
+    def trim_to(self, sim) -> float | None:
+        """Ballast a free heaving body to its design draft: F_trim = M*g - F_z with F_z
+        the whole body's mean heave load in ``sim.settled_forces`` (held at rest in the
+        settled water). Only a body that starts at its design position and moves freely
+        in heave can be trimmed; returns F_trim [N], or None where it is not trimmed."""
+        load = sim.settled_forces.get(self.group)
+        if load is None or self.prescribed is not None or not self.lin[2] or np.any(self.offset != 0.0):
+            return None
+        self.trim = float(self.mass * self.gravity - load[2] / self.fraction)
+        return self.trim
 
     # -- the runner hook -----------------------------------------------------------------
 
@@ -312,7 +332,7 @@ class RigidBody:
 
     # -- checkpoints ---------------------------------------------------------------------
 
-    STATE = ("X", "V", "R", "W", "fluid_force", "fluid_moment", "_ghost0", "_id0")
+    STATE = ("X", "V", "R", "W", "fluid_force", "fluid_moment", "trim", "_ghost0", "_id0")
 
     def state(self) -> dict:
         """Motion state, the symplectic predictor's saved start of step, the attached
@@ -330,6 +350,7 @@ class RigidBody:
         from .checkpoint import attrs_restore
 
         attrs_restore(self, state, self.STATE)
+        self.trim = float(state.get("trim", 0.0))  # checkpoints from before the trim: none
         saved = state.get("saved")
         self._saved = None if saved is None else tuple(np.array(saved[k]) for k in "XVRW")
         for k, f in enumerate(self.forces):

@@ -81,6 +81,7 @@ class Simulation:
         self.t, self.dt, self.dt_first = 0.0, 0.0, 0.0
         self.steps = self.evaluations = self.outside = 0
         self.forces = {}
+        self.settled_forces = {}  # mean load at rest after settle()
         self.wall_time = 0.0
         with self._threads():
             self._neighbour_cells()
@@ -277,14 +278,24 @@ class Simulation:
         the clock to t = 0 (the work counters keep counting). This removes the start-up
         transient of a lattice that does not fit a sloped or curved wall: without it the
         fluid at a float's waterline moves at 0.12 m/s 0.1 s after the start (dp = 0.05 m),
-        and the waves it sends out take seconds to die."""
+        and the waves it sends out take seconds to die.
+
+        ``settled_forces``: the mean fluid force [N] on each boundary group over the last
+        quarter of the settling (the water's acoustic ringing averaged out), the load that
+        a body held at its design position carries at rest (:meth:`RigidBody.trim_to`)."""
         hooks, self.hooks = self.hooks, []
+        sums, weight = {}, 0.0
         try:
             while self.t < duration - 1e-12:
                 dt = self.step()
                 self.particles.vel[:, self.particles.nb:] *= max(0.0, 1.0 - rate * dt)
+                if self.t > 0.75 * duration:
+                    for name, f in self.forces.items():
+                        sums[name] = sums.get(name, 0.0) + dt * f
+                    weight += dt
         finally:
             self.hooks = hooks
+        self.settled_forces = {name: f / weight for name, f in sums.items()}
         self.particles.vel[:, self.particles.nb:] = 0.0
         self.t = 0.0
         with self._threads():

@@ -29,7 +29,9 @@ and, in waves, the wavelength (>= 10 dp).
 
 The [sph] table of the scene (validated here): preset ("quick" | "paper"), mode ("auto" |
 "axisymmetric" | "3d"), dp [m], duration [s] (overrides run.duration), settle [s] of
-relaxation at rest before t = 0 (default 1; :meth:`Simulation.settle`), coefsound, coefh,
+relaxation at rest before t = 0 (default 1; :meth:`Simulation.settle`), trim (default
+true: a float free in heave that starts at its design draft is ballasted to it from the
+load measured at rest in the settling, :meth:`RigidBody.trim_to`), coefsound, coefh,
 alpha, cfl, every [s] (output interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
 checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what the
 table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s, 12 s in waves;
@@ -73,7 +75,7 @@ AXISYMMETRIC_PRESETS = {
 }
 SETTLE = 1.0  # [s] of relaxation at rest before t = 0 (Simulation.settle)
 MODES = ("auto", "axisymmetric", "3d")
-KEYS = ("preset", "mode", "dp", "duration", "settle", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
+KEYS = ("preset", "mode", "dp", "duration", "settle", "trim", "coefsound", "coefh", "alpha", "cfl", "every", "threads",
         "checkpoint_every", "checkpoint_wall", "allow_large")
 # Memory of a run: the process (Python, numpy, numba and the loaded kernels: 177 MB peak
 # RSS) plus 1451 B per particle (754 B before the pair lists of wectool.sph.pairlist: int32
@@ -106,6 +108,7 @@ class SphOptions:
     checkpoint_every: float | None = None
     checkpoint_wall: float | None = 600.0
     allow_large: bool = False
+    trim: bool = True
 
     def settings(self, depth: float) -> Settings:
         return Settings(dim=2 if self.axisymmetric else 3, dp=self.dp, coefsound=self.coefsound,
@@ -147,9 +150,10 @@ def options(scene) -> SphOptions:
     threads = raw.get("threads")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
         raise SceneError("sph.threads", f"{threads!r}; expected an integer >= 1")
-    allow_large = raw.get("allow_large", False)
-    if not isinstance(allow_large, bool):
-        raise SceneError("sph.allow_large", f"{allow_large!r}; expected true or false")
+    allow_large, trim = raw.get("allow_large", False), raw.get("trim", True)
+    for key, value in (("allow_large", allow_large), ("trim", trim)):
+        if not isinstance(value, bool):
+            raise SceneError(f"sph.{key}", f"{value!r}; expected true or false")
     intervals = {k: None if raw.get(k, d) is None else check_range(f"sph.{k}", raw.get(k, d), 0.0, None, low_open=True)
                  for k, d in (("checkpoint_every", None), ("checkpoint_wall", 600.0))}
     check_resolution(scene, dp)
@@ -162,7 +166,7 @@ def options(scene) -> SphOptions:
         alpha=check_range("sph.alpha", raw.get("alpha", defaults.alpha), 0.0, 1.0),
         cfl=check_range("sph.cfl", raw.get("cfl", defaults.cfl), 0.0, 1.0, low_open=True),
         every=check_range("sph.every", raw.get("every", 0.02), 0.0, 10.0, low_open=True),
-        threads=threads, allow_large=allow_large, **intervals)
+        threads=threads, allow_large=allow_large, trim=trim, **intervals)
 
 
 def check_resolution(scene, dp: float) -> None:
@@ -504,6 +508,8 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
         if opts.settle > 0:
             print(f"{scene.name}: settling {opts.settle:g} s at rest (bodies held, fluid velocity damped)", flush=True)
             sim.settle(opts.settle)
+            if opts.trim:
+                attrs.update(trim_bodies(scene, tank.bodies, sim))
         rec = Recorder(paths["partial"], sim, tank.bodies, opts.every, attrs)
     else:
         extra = checkpoint.restore(sim, paths["checkpoint"])
@@ -533,6 +539,22 @@ def run_scene(scene, out=None, hydro=None, progress: bool = True, *, resume: boo
         raise failure
     paths["checkpoint"].unlink(missing_ok=True)
     return result
+
+
+def trim_bodies(scene, bodies, sim) -> dict:
+    """Ballast each free float to its design draft from the load at rest after the
+    settling (:meth:`RigidBody.trim_to`); prints and returns the trims as attributes
+    {"trim_<group>": F_trim [N]}."""
+    out = {}
+    for body in bodies:
+        trim = body.trim_to(sim)
+        if trim is not None:
+            weight = body.mass * body.gravity
+            print(f"{scene.name}: {body.group} ballasted to its design draft: the particle hull carries "
+                  f"{weight - trim:.0f} N at rest of its {weight:.0f} N weight, trim {trim:+.0f} N "
+                  f"({100 * trim / weight:+.1f} %)", flush=True)
+            out[f"trim_{body.group}"] = trim
+    return out
 
 
 def analyse(scene, h5, tank, hydro=None, title: str = "", png=None) -> list:
