@@ -96,10 +96,7 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     t0 = float(sph["attrs"]["comparison_start_s"])
     t = np.arange(t0, sph["time"][-1], 0.01)
     rec = {k: np.interp(t, sph["time"], sph[k]) for k in ("heave", "heave_velocity", "pto_force")}
-    # heave about the SPH float's own equilibrium: at dp = 0.1 m its hull floats ~7 mm high (a
-    # discretisation error of the hydrostatics, not of the damping the correction is about)
-    offset = rec["heave"].mean()
-    rec["heave"] = rec["heave"] - offset
+    offset = rec["heave"].mean()  # the float is ballasted to its design draft (sph.trim)
     z_amp, f_amp = (abs(harmonic_fit(t, rec[k], f)) for k in ("heave", "pto_force"))
     paper = json.loads(PAPER.read_text())["dynamic_case149_mask3"]
     d1 = {}
