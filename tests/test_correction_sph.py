@@ -84,10 +84,11 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     figures (0.02 m, 160 N), and the Case130 correction raising d1 of z and v between the
     fast model and SPH over the comparison window (after the wave front has arrived). The
     published figures are a sanity bound here (30 %): the quick preset's 0.11 m wave is 1.1 dp
-    high, the study's run is at dp = 0.02 m. Measured with the 1.2 m transverse damping strip
-    (this test at b976a79: 12 s run, window 7.85-12.0 s): heave 0.0230 m (+15 %), actuator
-    force 181 N (+13 %); d1 z 0.843 -> 0.890, v 0.837 -> 0.889 (with the 0.4 m strip: 0.0247
-    m, 194 N; z 0.809 -> 0.839, v 0.821 -> 0.844)."""
+    high, the study's run is at dp = 0.02 m. Measured with the float ballasted to its design
+    draft (sph.trim: -199 N, its particle hull carries 2.4 % more than its weight at dp = 0.1
+    m; 12 s run, window 7.85-12.0 s): heave 0.0231 m (+15 %), mean +0.1 mm, actuator force 181
+    N (+13 %); d1 z 0.836 -> 0.882, v 0.832 -> 0.881. Before the trim the float rose to a
+    mean +8.7 mm and raw z went the other way (0.776 -> 0.747; about its mean 0.843 -> 0.890)."""
     corr, _ = correction
     scene = load_scene(ROOT / "examples" / "case149_closed_loop.toml")
     hydro = scene_hydro(scene)
