@@ -234,6 +234,7 @@ def axi_and_3d():
         sim = tank.simulation()
         sim.settle(1.0)
         body, rows = tank.bodies[0], []
+        body.trim_to(sim)  # ballasted to the design draft, as run_scene does
         while sim.t < duration:
             sim.step()
             if sim.steps % 5 == 0:

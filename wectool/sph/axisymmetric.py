@@ -119,6 +119,22 @@ conserved exactly: m*w_b*((r~_b/r~_a)*p_a + p_b)/(rho_a rho_b), with the matchin
 continuity sb*(w_a - w_b)*dz): the still water of the axis test reached 1 m/s near the
 axis (limit 0.038 m/s), with or without the matching continuity; the factor r~_b/r~_a, up
 to ~5 within 2h of the axis, amplifies the background pressure's zeroth-order term there.
+
+How the axis runs fail, traced at dp 0.05 m (Case130, the float ballasted to its draft;
+stopped at 18.16 s, density 1201 kg/m^3): the blow-up is inside the hull, where two fluid
+particles had been trapped since 11.06 s. One of them, a light ring (w = 0.76) 0.02-0.04 m
+from the axis under the float's bottom, was pressed up against the bottom from 10.25 s by a
+heavy ring below it (w = 1.56: +61 m/s^2 against -24 m/s^2 from its nearest boundary
+particle, 0.42 dp away; +14 m/s^2 net into the wall) and went through at 0.07 m/s relative
+to the bottom: the mDBC walls repel only through the pressure term, and with the Wendland
+kernel that repulsion falls off inside ~0.7 dp. The fluid driven through the floor near the
+axis is the same event, with the light rings (w = 0.3-0.5) that a jet spreads along the
+floor. Tried and not kept: a wall guard that put fluid particles found behind the wall's
+local surface plane (from the mDBC ghost vectors) back onto it. Triggered at any depth it
+fired 41,000 times in the 26 s (routinely on the hull's bottom edge, where fluid sits on the
+corner) and the run went through; triggered beyond 0.15 dp it fired from 12 s on (4,067
+times by 19 s) and the run stopped at 19.07 s with tension (788 kg/m^3) at the floor: it
+treats the symptom, the heavy and light rings near the axis remain.
 """
 
 from __future__ import annotations
