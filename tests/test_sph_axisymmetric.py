@@ -247,7 +247,7 @@ def axi_and_3d():
 @pytest.mark.slow
 def test_force_matches_3d_quarter_domain(axi_and_3d):
     """The fluid force amplitude on the float, axisymmetric vs 3D quarter domain: within 3 %
-    (measured 1525 vs 1511 N, 1.0 %)."""
+    (measured with both floats ballasted: 1535 vs 1551 N, 1.0 %; untrimmed 1525 vs 1511 N)."""
     from wectool.metrics import harmonic_fit
 
     (t, _, _, fa), (_, _, _, fb) = axi_and_3d["axi"], axi_and_3d["3d"]
@@ -258,10 +258,11 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.15 m: d1_z 0.58 (the 3D quarter domain's float settles 4.4 cm "
-                          "high, the axisymmetric one 0.1 cm low: buoyancy of a 3D staircase hull at 5.9 "
-                          "dp per radius), d1_v 0.89; over the second half, means removed: 0.94 / 0.96, "
-                          "heave amplitude within 2.3 %, phase within 6 deg. A finer 3D run does not fit here.")
+@pytest.mark.xfail(reason="measured at dp 0.15 m, both floats ballasted to their design draft: d1_z 0.871, "
+                          "d1_v 0.882 (untrimmed: d1_z 0.58, the 3D staircase hull at 5.9 dp per radius "
+                          "floated 4.4 cm high; then, over the second half with the means removed, 0.94 / "
+                          "0.96, heave amplitude within 2.3 %, phase within 6 deg). A finer 3D run does not "
+                          "fit here.")
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
     """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98."""
     from wectool.metrics import index_of_agreement
