@@ -203,9 +203,10 @@ def test_free_decay_period_matches_linear_model(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.05 m: d1_z 0.61, heave 0.0074 m vs 0.0153 m linear; SPH Zi(0.6 Hz) "
-                          "3307 - 1575i vs BEM 1663 - 479i N s/m. The excess falls with amplitude (800 N: "
-                          "heave 0.096 vs 0.123 m): a sub-dp effect (the heave is dp/7), not yet resolved.")
+@pytest.mark.xfail(reason="measured at dp 0.05 m, the float ballasted to its draft: d1_z 0.632, heave 0.0067 m "
+                          "vs 0.0144 m linear (untrimmed: 0.61; SPH Zi(0.6 Hz) 3307 - 1575i vs BEM 1663 - "
+                          "479i N s/m). The excess falls with amplitude (800 N: heave 0.096 vs 0.123 m): a "
+                          "sub-dp effect (the heave is dp/7), not yet resolved.")
 def test_small_amplitude_against_linear_model(tmp_path):
     """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
     d1 >= 0.95 (the linear regime, where viscosity is negligible)."""
