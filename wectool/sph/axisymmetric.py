@@ -130,11 +130,15 @@ to the bottom: the mDBC walls repel only through the pressure term, and with the
 kernel that repulsion falls off inside ~0.7 dp. The fluid driven through the floor near the
 axis is the same event, with the light rings (w = 0.3-0.5) that a jet spreads along the
 floor. Tried and not kept: a wall guard that put fluid particles found behind the wall's
-local surface plane (from the mDBC ghost vectors) back onto it. Triggered at any depth it
-fired 41,000 times in the 26 s (routinely on the hull's bottom edge, where fluid sits on the
-corner) and the run went through; triggered beyond 0.15 dp it fired from 12 s on (4,067
-times by 19 s) and the run stopped at 19.07 s with tension (788 kg/m^3) at the floor: it
-treats the symptom, the heavy and light rings near the axis remain.
+local surface plane (from the mDBC ghost vectors) back onto it, their velocity into the
+wall removed. Triggered at any depth it fired 41,000 times in the 26 s (routinely on the
+hull's bottom edge, where fluid sits on the corner) and the run went through; triggered
+beyond 0.15 dp it fired from 12 s on (4,067 times by 19 s) and the run stopped at 19.07 s
+with tension (788 kg/m^3) at the floor. At dp 0.04 m (the quick preset, `wectool run`)
+the first version went through the 26 s (d1_z 0.892, d1_v 0.894) but fired 4.4 million
+times, 46 per step, and 1,098 rings split (7303 -> 8401 particles): a constraint acting all
+the time, not a guard. It treats the symptom; the heavy and light rings near the axis
+remain.
 """
 
 from __future__ import annotations
