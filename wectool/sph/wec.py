@@ -35,7 +35,7 @@ load measured at rest in the settling, :meth:`RigidBody.trim_to`), coefsound, co
 alpha, cfl, every [s] (output interval), threads (numba threads), checkpoint_every [s simulated] (default: none),
 checkpoint_wall [s wall] (default 600), allow_large (default false). A preset fills what the
 table leaves out; it depends on the mode (3D quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s, 12 s in waves;
-axisymmetric quick: dp 0.04 m, coefsound 10, coefh 1.0, the whole duration; paper: dp
+axisymmetric quick: dp 0.04 m (0.05 m for runs over 30 s), coefsound 10, coefh 1.0, the whole duration; paper: dp
 0.02 m in 3D, 0.03 m axisymmetric).
 """
 
@@ -69,8 +69,12 @@ PRESETS = {
 # axisymmetric: h/dp = 1.41 (coefh 1.0, DualSPHysics' 2D default): with h/dp = 1.70 the
 # fluid rows next to the floor start sliding (a lattice shear instability) within 1 s of a
 # disturbance; at 1.41 the fluid stays below 0.5 % of sqrt(g*h) (tests/test_sph_axisymmetric.py)
+# quick runs longer than 30 s (Case063's 100 s multisine) at dp 0.05 m: 4,720 particles,
+# 274,739 steps, 1,102 s on one core, ~10.5 min on both (2.3 ms per step); at dp 0.04 m it
+# would be ~21 min on both cores
 AXISYMMETRIC_PRESETS = {
-    "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf},
+    "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf,
+              "long_run": 30.0, "long_run_dp": 0.05},
     "paper": {"dp": 0.03, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf},  # the study's cheapest radiation dp
 }
 SETTLE = 1.0  # [s] of relaxation at rest before t = 0 (Simulation.settle)
@@ -143,10 +147,11 @@ def options(scene) -> SphOptions:
         raise SceneError("sph.mode", f"{mode!r} is not allowed; one of {', '.join(MODES)}")
     axi = axisymmetric_mode(scene, mode)
     base = (AXISYMMETRIC_PRESETS if axi else PRESETS)[preset]
-    dp = check_range("sph.dp", raw.get("dp", base["dp"]), 0.002, 0.5)
     longest = base["max_duration"] * (1.2 if scene.waves is not None else 1.0)  # waves must arrive
     duration = raw.get("duration", min(scene.run.duration, longest))
     duration = check_range("sph.duration", duration, 0.0, 1e5, low_open=True)
+    dp_default = base["long_run_dp"] if duration > base.get("long_run", math.inf) else base["dp"]
+    dp = check_range("sph.dp", raw.get("dp", dp_default), 0.002, 0.5)
     threads = raw.get("threads")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
         raise SceneError("sph.threads", f"{threads!r}; expected an integer >= 1")
