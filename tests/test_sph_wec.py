@@ -91,7 +91,8 @@ def test_case130_quick_against_linear_model(tmp_path):
     # measured at this preset: fluid density left [0.8, 1.2] rho0 at t = 9.29 s (2026-12-14), at
     # 14.4 s after the near-axis divergence fix, 18.75 s with the ring-mass exchange, and with the
     # ring splitting once the whole 26 s (d1_z 0.902) and once, after the pair lists changed the
-    # round-off, 18.46 s (jets on the axis, see wectool.sph.axisymmetric)
+    # round-off, 18.46 s; with the float ballasted, on both cores, 25.8 s (d1_z 0.896; fluid
+    # pressed through the walls near the axis, see wectool.sph.axisymmetric)
     scene = replace(scene, sph={**scene.sph, "duration": 15.0})
     h5, _ = run_scene(scene, tmp_path, progress=False)
     attrs = read_series(h5)["attrs"]
