@@ -138,7 +138,11 @@ with tension (788 kg/m^3) at the floor. At dp 0.04 m (the quick preset, `wectool
 the first version went through the 26 s (d1_z 0.892, d1_v 0.894) but fired 4.4 million
 times, 46 per step, and 1,098 rings split (7303 -> 8401 particles): a constraint acting all
 the time, not a guard. It treats the symptom; the heavy and light rings near the axis
-remain.
+remain. Also tried and not kept: each particle's own pressure weighted by its own meridian
+area in the pair force, (A_a p_a + A_b p_b)/rho instead of A_b (p_a + p_b)/rho (a light
+ring then feels a heavy neighbour's push through the mean of their areas): the axis test
+still passed, but at dp 0.05 m a fluid particle was inside the hull at 4.16 s (11.06 s
+without).
 """
 
 from __future__ import annotations
