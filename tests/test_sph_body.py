@@ -130,6 +130,24 @@ def test_symmetry_cut_body_may_only_heave():
         RigidBody("b", 1.0, (0, 0, 0), np.eye(3), dofs=("heave", "pitch"), fraction=0.25)
 
 
+def test_trim_ballasts_only_a_free_float_at_its_design_position():
+    """F_trim = M g - F_z/fraction from the load at rest; a body that is fixed, driven, or
+    released away from its design position (a free decay) is left untrimmed."""
+    from types import SimpleNamespace
+
+    sim = SimpleNamespace(settled_forces={"b": np.array([0.0, 0.0, 2400.0])})
+    body = RigidBody("b", 1000.0, (0, 0, 0), np.eye(3), fraction=0.25)
+    assert body.trim_to(sim) == pytest.approx(1000.0 * 9.81 - 4 * 2400.0)
+    body.fluid_force = np.array([0.0, 0.0, 2400.0])
+    a, _ = body.accelerations(0.0)
+    assert a[2] == pytest.approx(0.0)  # the settled load plus the trim hold it
+    for kw in ({"dofs": ()}, {"offset": (0.0, 0.0, 0.05)},
+               {"prescribed": (lambda t: np.zeros(3), lambda t: np.zeros(3))}):
+        other = RigidBody("b", 1000.0, (0, 0, 0), np.eye(3), **kw)
+        assert other.trim_to(sim) is None and other.trim == 0.0
+    assert RigidBody("c", 1.0, (0, 0, 0), np.eye(3)).trim_to(sim) is None  # no load measured
+
+
 # --- hydrostatics in a 2D calm tank ---------------------------------------------------------
 
 

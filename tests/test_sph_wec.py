@@ -58,9 +58,14 @@ def test_deep_water_wave_tank_is_refused_clearly(tmp_path):
 
 
 def test_example_scenes_validate():
+    """Both radiation scenes validate on the quick preset; the 100 s multisine gets the
+    coarser dp that fits it into 15 min (0.05 m), the 26 s Case130 keeps 0.04 m."""
+    dps = {}
     for name in ("case130_radiation.toml", "case063_multisine.toml"):
         opts = options(wectool.load_scene(EXAMPLES / name))
-        assert opts.preset == "quick"
+        assert opts.preset == "quick" and opts.axisymmetric and opts.trim
+        dps[name] = opts.dp
+    assert dps == {"case130_radiation.toml": 0.04, "case063_multisine.toml": 0.05}
 
 
 @pytest.mark.parametrize("mode, dp", [("3d", 0.2), ("axisymmetric", 0.1)])
