@@ -21,8 +21,8 @@ the instantaneous heave z and velocity v, or a prescribed open-loop signal).
 ``F_trim`` ballasts the body to its design draft, as a model is ballasted in a tank: a
 particle hull is a staircase of dp-sized particles and its buoyancy at the design draft
 differs from the Device's displaced mass by a few per cent at a coarse dp (Case149 at
-dp = 0.1 m: the fluid carries 8610 N of the 8417 N weight, so the free float rose 7 mm
-before the first wave arrived). :meth:`RigidBody.trim_to` sets F_trim = M*g - F_z from
+dp = 0.1 m: the fluid carries 8610 N of the 8417 N weight, so the free float rose by 14 mm
+before the first wave arrived and heaved about a mean of +8.7 mm). :meth:`RigidBody.trim_to` sets F_trim = M*g - F_z from
 the mean heave load at rest on the body held at its design position
 (:meth:`Simulation.settle`); it is 0 unless set, and the recorded ``pto_force`` leaves it out.
 

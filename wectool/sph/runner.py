@@ -144,9 +144,9 @@ class Simulation:
 
     def _neighbour_cells(self) -> None:
         """Keep the neighbour view and its pair lists while they hold every pair within 2h
-        (no particle or ghost node has moved more than skin/2 since their build, see
-        :mod:`pairlist`; the particle count is the same), else rebuild them; count the
-        particles outside the grid."""
+        (d + max(d, g) <= skin, d and g the largest displacement of a particle and of a
+        ghost node since their build, see :mod:`pairlist`; the particle count is the same),
+        else rebuild them; count the particles outside the grid."""
         p = self.particles
         if self.built_pos.shape == p.pos.shape:
             moved, ghosts, self.outside = drift(p.pos, self.built_pos, p.ghost, self.built_ghosts,
