@@ -27,8 +27,9 @@ DEPTH = 1.5
 
 def _fixed_float(dp=DP):
     dev = wavebot()
-    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=1.0, h_water=DEPTH,
-                 shifting=wec.AXISYMMETRIC_PRESETS["quick"]["shifting"])
+    preset = wec.AXISYMMETRIC_PRESETS["quick"]
+    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
+                 shifting=preset["shifting"])
     body = RigidBody.from_device(dev, "body", dofs=())
     tank = calm_tank(s, DEPTH, 3.6, body_shape=hull_shape(dev.hull), body=body)
     return dev, tank.simulation()
@@ -120,7 +121,7 @@ def _scene(**extra):
 
 def test_mode_is_chosen_from_the_scene():
     opts = wec.options(_scene())
-    assert opts.axisymmetric and opts.settings(1.5).dim == 2 and opts.coefh == 1.0
+    assert opts.axisymmetric and opts.settings(1.5).dim == 2 and opts.coefh == 1.5
     assert not wec.options(_scene(sph={"mode": "3d"})).axisymmetric
     assert not wec.options(_waves()).axisymmetric
     with pytest.raises(SceneError, match="sph.mode: 'axisymmetric' is not possible: .*waves"):
@@ -227,8 +228,10 @@ def test_small_amplitude_against_linear_model(tmp_path):
 @pytest.fixture(scope="module")
 def axi_and_3d():
     """Case130 in the same tank (14.4 m across, 2.4 m of side damping, no bottom damping) at
-    the same dp (0.15 m: what a quarter domain costs here), axisymmetric and 3D quarter
-    domain: {name: (t, z, v, F)} on one grid from 0.5 s."""
+    the same dp (0.15 m: what a quarter domain costs here) and the same h (h/dp = 2.12, the
+    axisymmetric presets' coefh 1.5; coefh = 1.5*sqrt(2/3) in 3D), axisymmetric and 3D
+    quarter domain, both with the presets' particle shifting: {name: (t, z, v, F)} on one
+    grid from 0.5 s."""
     from wectool.scene import load_scene
     from wectool.sph.tank import radiation_tank
 
@@ -236,10 +239,10 @@ def axi_and_3d():
     dp, duration = 0.15, 6.0
     t = np.arange(0.5, duration - 0.1, 0.01)
     out = {}
-    shifting = wec.AXISYMMETRIC_PRESETS["quick"]["shifting"]  # both with it: one formulation
-    for name, s in (("axi", Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=1.0, h_water=1.5,
-                                     shifting=shifting)),
-                    ("3d", Settings(dim=3, dp=dp, coefsound=10.0, coefh=1.0, h_water=1.5, shifting=shifting))):
+    preset = wec.AXISYMMETRIC_PRESETS["quick"]
+    common = dict(dp=dp, coefsound=10.0, h_water=1.5, shifting=preset["shifting"])
+    for name, s in (("axi", Settings(dim=2, axisymmetric=True, coefh=preset["coefh"], **common)),
+                    ("3d", Settings(dim=3, coefh=preset["coefh"] * math.sqrt(2.0 / 3.0), **common))):
         tank = radiation_tank(scene.device, s, forces=(scene.force,), plan=14.4, side_damping=2.4, bottom_damping=0.0)
         sim = tank.simulation()
         sim.settle(1.0)
@@ -255,14 +258,15 @@ def axi_and_3d():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.15 m, both floats ballasted, both with particle shifting (A = 2): "
-                          "1469 vs 1522 N, 3.5 % (shifting in the r-z run only: 1469 vs 1551 N; without "
-                          "shifting it passed, 1535 vs 1551 N, 1.0 %): at 5.9 dp per float radius the shifting "
-                          "lowers the r-z force by 4.3 % and the 3D one by 1.9 %. A finer 3D run does not fit here.")
+@pytest.mark.xfail(reason="measured at dp 0.15 m and h/dp 2.12 (h = 0.32 m: 2.8 h per float radius), both floats "
+                          "ballasted, both with shifting: 1665 vs 1590 N, +4.7 % (at h/dp 1.41 axisymmetric and "
+                          "1.73 in 3D, DualSPHysics' defaults: 1469 vs 1522 N, -3.5 %): at 5.9 dp per float radius the "
+                          "force rises 13 % (r-z) and 4.5 % (3D) from those h to 2.12 dp. A finer 3D run does not "
+                          "fit here (this one: 34,588 particles, 20 min on one core).")
 def test_force_matches_3d_quarter_domain(axi_and_3d):
     """The fluid force amplitude on the float, axisymmetric vs 3D quarter domain: within 3 %
-    (measured with both floats ballasted, without shifting: 1535 vs 1551 N, 1.0 %; untrimmed
-    1525 vs 1511 N)."""
+    (measured with both floats ballasted, without shifting, at h/dp 1.41 and 1.73: 1535 vs
+    1551 N, 1.0 %; untrimmed 1525 vs 1511 N)."""
     from wectool.metrics import harmonic_fit
 
     (t, _, _, fa), (_, _, _, fb) = axi_and_3d["axi"], axi_and_3d["3d"]
@@ -273,11 +277,10 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.15 m, both floats ballasted to their design draft, both with "
-                          "particle shifting: d1_z 0.895, d1_v 0.898 (without shifting 0.871 / 0.882; untrimmed: "
-                          "d1_z 0.58, the 3D staircase hull at 5.9 dp per radius floated 4.4 cm high; then, over "
-                          "the second half with the means removed, 0.94 / 0.96, heave amplitude within 2.3 %, "
-                          "phase within 6 deg). A finer 3D run does not fit here.")
+@pytest.mark.xfail(reason="measured at dp 0.15 m and h/dp 2.12 in both, both floats ballasted, both with "
+                          "shifting: d1_z 0.945, d1_v 0.973, heave amplitude 117 vs 111 mm, mean 16 vs 10 mm (at "
+                          "h/dp 1.41 axisymmetric and 1.73 in 3D: d1_z 0.895, d1_v 0.898). A finer 3D run does "
+                          "not fit here.")
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
     """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98."""
     from wectool.metrics import index_of_agreement

@@ -10,8 +10,9 @@ Why r-z and not a 3D wedge. Both were weighed for Case130 at dp = 3 cm (tank rad
   thinned there by hand; and it stays 3D in cost: a sector wide enough for the kernel
   at r = 3.6 m (theta ~ 4 deg) holds ~25k particles plus as many halo copies, each with
   ~300 neighbours (h/dp = 2.08);
-- the r-z formulation has ~7k particles with ~36 neighbours each (h/dp = 1.70), ~50x
-  less work per step, and its axis is a plain mirror plane.
+- the r-z formulation has ~7k particles with ~56 neighbours each (h/dp = 2.12, the
+  presets' coefh 1.5: see wec), ~40x less work per step, and its axis is a plain mirror
+  plane.
 
 So the r-z formulation is used. The x coordinate is the radius r >= 0, z is up.
 

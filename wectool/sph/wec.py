@@ -36,7 +36,7 @@ alpha, shifting (the particle shifting coefficient A of :mod:`shifting`, 0 for n
 interval), threads (numba threads), checkpoint_every [s simulated] (default: none), checkpoint_wall [s wall]
 (default 600), allow_large (default false). A preset fills what the table leaves out; it depends on the mode (3D
 quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s, 12 s in waves, no shifting; axisymmetric quick: dp 0.04 m
-(0.05 m for runs over 30 s), coefsound 10, coefh 1.0, shifting 2, the whole duration; paper: dp 0.02 m in 3D,
+(0.05 m for runs over 30 s), coefsound 10, coefh 1.5, shifting 2, the whole duration; paper: dp 0.02 m in 3D,
 0.03 m axisymmetric).
 """
 
@@ -67,20 +67,21 @@ PRESETS = {
     "quick": {"dp": 0.10, "coefsound": 6.0, "coefh": 1.0, "max_duration": 10.0},
     "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
 }
-# axisymmetric: h/dp = 1.41 (coefh 1.0, DualSPHysics' 2D default): with h/dp = 1.70 the
-# fluid rows next to the floor start sliding (a lattice shear instability) within 1 s of a
-# disturbance; at 1.41 the fluid stays below 0.5 % of sqrt(g*h) (tests/test_sph_axisymmetric.py)
-# quick runs longer than 30 s (Case063's 100 s multisine) at dp 0.05 m: 4,720 particles,
-# 274,739 steps, 1,102 s on one core, ~10.5 min on both (2.3 ms per step); at dp 0.04 m it
-# would be ~21 min on both cores (measured before the shifting; with it and the ring-mass
-# exchange over the pair lists a step is ~13 % cheaper: 3.9 -> 3.4 ms of cpu on one thread,
-# `python benchmarks/sph_phases.py examples/case063_multisine.toml --steps 2000`). Particle
-# shifting (A = 2, DualSPHysics' coefficient) keeps unequal rings near the axis from
-# pressing fluid through the walls (see axisymmetric)
+# axisymmetric: h/dp = 2.12 (coefh 1.5). At h/dp = 1.41 (coefh 1.0, DualSPHysics' 2D
+# default) the particle lattice is stiff below dp: the float pushed down dp/2 over 4 s felt
+# 17 % more than rho*g*A_wp*dz (dp 0.05 m), with hysteresis, so Case130 scaled to 100 N
+# (heave 0.014 m) moved half as far as the linear model (d1_z 0.64); at 2.12 the excess is
+# gone (within the settling's 40 N offset) and the 100 N heave is 0.0124 m (d1_z 0.87), for
+# ~1.5x the cost per simulated second (4.4x the neighbours, 1.5x the time step). Before the
+# particle shifting, h/dp = 1.70 let the fluid rows next to the floor slide (a lattice shear
+# instability) within 1 s of a disturbance; with it the fluid stays at rest
+# (tests/test_sph_axisymmetric.py). Quick runs longer than 30 s (Case063's 100 s
+# multisine) at dp 0.05 m. Particle shifting (A = 2, DualSPHysics' coefficient) keeps
+# unequal rings near the axis from pressing fluid through the walls (see axisymmetric)
 AXISYMMETRIC_PRESETS = {
-    "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf,
+    "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.5, "max_duration": math.inf,
               "long_run": 30.0, "long_run_dp": 0.05, "shifting": 2.0},
-    "paper": {"dp": 0.03, "coefsound": 10.0, "coefh": 1.0, "max_duration": math.inf,  # the study's cheapest radiation dp
+    "paper": {"dp": 0.03, "coefsound": 10.0, "coefh": 1.5, "max_duration": math.inf,  # the study's cheapest radiation dp
               "shifting": 2.0},
 }
 SETTLE = 1.0  # [s] of relaxation at rest before t = 0 (Simulation.settle)
