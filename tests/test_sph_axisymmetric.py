@@ -77,6 +77,38 @@ def test_ring_mass_conserved(still_run):
     assert ring_masses(sim.particles).sum() == pytest.approx(mass0, rel=1e-13)
 
 
+def test_hydrostatic_stiffness_below_dp():
+    """The float pushed down by dp over 4 s and back over 4 s (a slow half-cosine in heave):
+    at dz = -dp/2, where the ramp does not accelerate, the force has risen by the
+    hydrostatic rho*g*A_wp*dz*(1 + A_wp/(A_tank - A_wp)) (the closed tank's level rises)
+    within 6 %, the mean of the way down and the way up against the drift of the start and
+    end loads. A particle lattice that is stiff below dp fails this: at h/dp = 1.41 it is
+    13 % over (dp 0.05 m), at the presets' 2.12 3 %."""
+    dp, period, radius = 0.05, 8.0, 3.6
+    dev = wavebot()
+    preset = wec.AXISYMMETRIC_PRESETS["quick"]
+    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
+                 shifting=preset["shifting"])
+    w = 2.0 * math.pi / period
+    body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
+        lambda t: np.array([0.0, 0.0, -0.5 * dp * (1.0 - math.cos(w * t))]),
+        lambda t: np.array([0.0, 0.0, -0.5 * dp * w * math.sin(w * t)])))
+    sim = calm_tank(s, DEPTH, radius, body_shape=hull_shape(dev.hull), body=body).simulation()
+    sim.settle(1.0)
+    f0, loads = sim.forces["body"][2], {k: [] for k in (0.25, 0.75, 1.0)}
+    while sim.t < period:
+        sim.step()
+        for k, v in loads.items():
+            if abs(sim.t - k * period) < period / 64:
+                v.append(sim.forces["body"][2])
+    drift = 0.5 * (np.mean(loads[1.0]) - f0)  # the load's drift at z = 0, half-way through
+    rise = 0.5 * (np.mean(loads[0.25]) + np.mean(loads[0.75])) - f0 - drift
+    awp = dev.hull.waterplane_area(0.0)
+    expected = s.rho0 * 9.81 * awp * (0.5 * dp) * (1.0 + awp / (math.pi * radius**2 - awp))
+    print(f"dz = -dp/2: force rise {rise:.1f} N, hydrostatic {expected:.1f} N (drift {drift:+.1f} N)")
+    assert abs(rise / expected - 1.0) < 0.06
+
+
 @pytest.mark.parametrize("r_over_dp", [0.05, 0.25, 0.5, 1.5])
 def test_continuity_near_the_axis(r_over_dp):
     """The continuity rate of a particle at radius r in the linear field u = a*r, w = b*z is
