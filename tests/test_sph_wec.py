@@ -101,7 +101,8 @@ def test_case130_quick_against_linear_model(tmp_path):
     # ring splitting once the whole 26 s (d1_z 0.902) and once, after the pair lists changed the
     # round-off, 18.46 s; with the float ballasted, on both cores, 25.8 s (d1_z 0.896; fluid
     # pressed through the walls near the axis, see wectool.sph.axisymmetric); with particle
-    # shifting the whole 26 s (one thread: d1_z 0.889, d1_v 0.889)
+    # shifting the whole 26 s (one thread: d1_z 0.889, d1_v 0.889); at h/dp 2.12 (coefh 1.5, the
+    # lattice no longer stiff below dp) one thread: d1_z 0.939, d1_v 0.955, heave 0.109 of 0.115 m
     h5, _ = run_scene(scene, tmp_path, progress=False)
     s = read_series(h5)
     attrs = s["attrs"]
@@ -110,7 +111,7 @@ def test_case130_quick_against_linear_model(tmp_path):
           f"{attrs['particle_steps_per_s']:.3g} particle-steps/s; paper dp = 3 cm: "
           f"{paper['particles'] * paper['steps'] / (paper['runtime_h'] * 3600):.3g} particle-steps/s")
     assert s["time"][-1] >= 26.0 - 1e-9
-    assert attrs["d1_z"] > 0.85 and attrs["d1_v"] > 0.85
+    assert attrs["d1_z"] > 0.92 and attrs["d1_v"] > 0.92
 
 
 @pytest.mark.slow
