@@ -240,17 +240,14 @@ def test_free_decay_period_matches_linear_model(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.05 m, the float ballasted to its draft, with particle shifting: "
-                          "d1_z 0.644, heave 0.0069 m vs 0.0144 m linear (without shifting 0.632; untrimmed "
-                          "0.61; SPH Zi(0.6 Hz) 3307 - 1575i vs BEM 1663 - 479i N s/m). The excess falls with "
-                          "amplitude (800 N: heave 0.096 vs 0.123 m). A float pushed down by dp/2 quasi-statically "
-                          "(8 s) feels 9-15 % more than rho*g*A_wp*dz beyond the closed tank's level rise, "
-                          "with hysteresis; the same in a planar 2D tank and with alpha = 0, dbc walls, no "
-                          "damping zones or no shifting: an SPH wall effect below dp, not the r-z formulation.")
 def test_small_amplitude_against_linear_model(tmp_path):
     """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
-    d1 >= 0.95 (the linear regime, where viscosity is negligible)."""
-    s = _scene_run(tmp_path, "small", force={"amplitude": 100.0}, sph={"dp": 0.05})
+    d1 >= 0.95 (the linear regime, where viscosity is negligible). The heave (0.014 m) is
+    below dp, where a lattice stiff below dp shows (see test_hydrostatic_stiffness_below_dp).
+    Measured at the presets' h/dp 2.12, one thread: d1_z 0.866 at dp 0.05 m, 0.941 at 0.03 m,
+    0.952 at 0.025 m (18,535 particles, 97,838 steps, 48 min; steady heave 14.7 mm against
+    14.4 mm linear, mean drift +1.9 mm by 26 s); at h/dp 1.41 and dp 0.05 m it was 0.644."""
+    s = _scene_run(tmp_path, "small", force={"amplitude": 100.0}, sph={"dp": 0.025})
     d1 = s["attrs"]["d1_z"]
     print(f"100 N: d1_z = {d1:.3f}, amplitude SPH {s['attrs']['amplitude_z_sph']:.4f} m, "
           f"linear {s['attrs']['amplitude_z_fast']:.4f} m")
