@@ -71,10 +71,11 @@ PRESETS = {
 # default) the particle lattice is stiff below dp: the float pushed down dp/2 slowly felt
 # 13 % more than rho*g*A_wp*dz (dp 0.05 m; tests/test_sph_axisymmetric.py), with hysteresis,
 # so Case130 scaled to 100 N (heave 0.014 m) moved half as far as the linear model (d1_z
-# 0.64); at 2.12 the excess is 3 % and the 100 N heave 0.0124 m (d1_z 0.87), for about the
-# cost per simulated second of 1.41 (4.4x the neighbours, a 1.5x longer time step: Case130
-# at dp 0.03 m, 28 min of stepping against 30). The price: a fixed float's load creeps up
-# ~3 N/s after the settling (dp 0.05 m, +57 N in 19 s; none at 1.41), so a free float drifts
+# 0.64); at 2.12 the excess is 3 % and the 100 N heave 0.0124 m (d1_z 0.87). 4.4x the
+# neighbours, a 1.5x longer time step: on one core about the cost per simulated second of
+# 1.41 (Case130 at dp 0.03 m, 28 min of stepping against 30), on both 1.4x (Case130 quick,
+# 411 s against 290 s of stepping). The price: a fixed float's load creeps up ~3 N/s
+# after the settling (dp 0.05 m, +57 N in 19 s; none at 1.41), so a free float drifts
 # up (~1.5 cm over Case063's 100 s). Before the particle shifting, h/dp = 1.70 let the
 # fluid rows next to the floor slide (a lattice shear instability) within 1 s of a
 # disturbance; with it the fluid stays at rest. Quick runs longer than 30 s (Case063's
