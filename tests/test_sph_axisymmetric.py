@@ -25,11 +25,16 @@ DP = 0.06
 DEPTH = 1.5
 
 
+def _preset_settings(dp):
+    """Axisymmetric Settings at dp with the quick preset's h and shifting, DEPTH of water."""
+    preset = wec.AXISYMMETRIC_PRESETS["quick"]
+    return Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
+                    shifting=preset["shifting"])
+
+
 def _fixed_float(dp=DP):
     dev = wavebot()
-    preset = wec.AXISYMMETRIC_PRESETS["quick"]
-    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
-                 shifting=preset["shifting"])
+    s = _preset_settings(dp)
     body = RigidBody.from_device(dev, "body", dofs=())
     tank = calm_tank(s, DEPTH, 3.6, body_shape=hull_shape(dev.hull), body=body)
     return dev, tank.simulation()
@@ -86,9 +91,7 @@ def test_hydrostatic_stiffness_below_dp():
     13 % over (dp 0.05 m), at the presets' 2.12 3 %."""
     dp, period, radius = 0.05, 8.0, 3.6
     dev = wavebot()
-    preset = wec.AXISYMMETRIC_PRESETS["quick"]
-    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
-                 shifting=preset["shifting"])
+    s = _preset_settings(dp)
     w = 2.0 * math.pi / period
     body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
         lambda t: np.array([0.0, 0.0, -0.5 * dp * (1.0 - math.cos(w * t))]),
@@ -268,10 +271,10 @@ def axi_and_3d():
     dp, duration = 0.15, 6.0
     t = np.arange(0.5, duration - 0.1, 0.01)
     out = {}
-    preset = wec.AXISYMMETRIC_PRESETS["quick"]
-    common = dict(dp=dp, coefsound=10.0, h_water=1.5, shifting=preset["shifting"])
-    for name, s in (("axi", Settings(dim=2, axisymmetric=True, coefh=preset["coefh"], **common)),
-                    ("3d", Settings(dim=3, coefh=preset["coefh"] * math.sqrt(2.0 / 3.0), **common))):
+    axi = _preset_settings(dp)  # and the same h and shifting in 3D
+    three_d = Settings(dim=3, dp=dp, coefsound=10.0, coefh=axi.coefh * math.sqrt(2.0 / 3.0), h_water=DEPTH,
+                       shifting=axi.shifting)
+    for name, s in (("axi", axi), ("3d", three_d)):
         tank = radiation_tank(scene.device, s, forces=(scene.force,), plan=14.4, side_damping=2.4, bottom_damping=0.0)
         sim = tank.simulation()
         sim.settle(1.0)
