@@ -153,13 +153,15 @@ a light ring is no longer left pressed against a wall (the boundary particles fi
 kernel there, so a ring closer to the wall than the lattice is moved back out). Case130,
 the float ballasted to its draft, one thread: at dp 0.05 m no fluid particle is inside
 the hull or under the floor at any check (every 0.02 s) through the 26 s (before: inside
-the hull from 11.06 s, blow-up at 18.16 s); at dp 0.04 m the same through 26 s; through
-`wectool run` (quick preset, dp 0.04 m) the 26 s in 665 s of stepping, 10 ring splits
+the hull from 11.06 s, blow-up at 18.16 s); at dp 0.04 m the same through 26 s. At h/dp 1.41
+(the presets before they moved to 2.12, see wec): through `wectool run` (quick preset,
+dp 0.04 m) the 26 s in 665 s of stepping, 10 ring splits
 (7303 -> 7313 particles), d1_z 0.889 and d1_v 0.889 against the Cummins/BEM model; at
 dp 0.03 m (the paper preset; stopped at 14.5 s before) the 26 s in 1,818 s of stepping on
 one core (123,254 steps, 12,516 -> 12,547 particles), d1_z 0.907 and d1_v 0.907; Case063
-at dp 0.03 m, its 100 s in 98 min on one core (458,100 steps). The
-shifting costs one pass over the pair lists per step, ~13 % of a step (0.63 of 4.7 ms,
+at dp 0.03 m, its 100 s in 98 min on one core (458,100 steps). At 2.12 the quick preset
+runs Case130's 26 s in 411 s of stepping on both cores (61,869 steps, d1_z 0.939), and
+dp 0.03 m in 1,667 s on one core (81,538 steps). The shifting costs one pass over the pair lists per step, ~13 % of a step (0.63 of 4.7 ms,
 Case063 quick, one thread, `benchmarks/sph_phases.py`).
 """
 
