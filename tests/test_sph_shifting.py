@@ -18,11 +18,11 @@ from wectool.sph.shifting import FREE_SURFACE_DIV, concentration_gradient, shift
 DP = 0.05
 
 
-def _block(axisymmetric=False, moved=None, speed=1.0):
+def _block(axisymmetric=False, moved=None, speed=1.0, coefh=1.0):
     """Fluid on the dp lattice over r (or x) in [0, 0.6] m, z in [-0.6, 0] m, moving at
     ``speed`` [m/s] along z (the shift scales with |v|); ``moved``: (index, offset) of a
     particle moved off its site. Returns the simulation (forces evaluated) and the lattice."""
-    s = Settings(dim=2, dp=DP, axisymmetric=axisymmetric, coefsound=10.0, coefh=1.0, h_water=0.6,
+    s = Settings(dim=2, dp=DP, axisymmetric=axisymmetric, coefsound=10.0, coefh=coefh, h_water=0.6,
                  shifting=2.0)
     pts = lattice((0.0, 0.0, -0.6), (0.6, 0.0, 0.0), DP, 2)
     if moved is not None:
@@ -68,6 +68,29 @@ def test_even_lattice_is_not_shifted(axisymmetric):
     before = p.pos.copy()
     shift_particles(sim, 1e-3)
     assert np.abs(p.pos - before)[:, p.nb:][:, inner | surface].max() < 1e-9
+
+
+@pytest.mark.parametrize("coefh, second_row_shifted", [(1.0, True), (1.5, False)])
+def test_the_row_below_the_surface_is_left_alone_at_wide_kernels(coefh, second_row_shifted):
+    """The row below the surface row: at h/dp = 1.41 (coefh 1.0) its kernel is nearly whole
+    (div r 1.85, |grad C| 0.06/dp) and it is shifted, as in DualSPHysics; at the
+    axisymmetric presets' h/dp = 2.12 (coefh 1.5) the surface cuts its kernel (div r 1.59,
+    |grad C| 0.15/dp, pointing into the fluid) and it is left alone, else the shift lifts
+    it into the surface row (the lattice sums of the 2D Wendland kernel, 2 %)."""
+    sim, _ = _block(coefh=coefh)
+    p = sim.particles
+    grad, divr = _gradient(sim)
+    pos = p.pos[:, p.nb:]
+    h = sim.settings.h
+    row = (pos[2] < -DP) & (pos[2] > -2 * DP) & (pos[0] > 2 * h) & (pos[0] < 0.6 - 2 * h)
+    expected_div, expected_grad = (1.852, 0.060) if coefh == 1.0 else (1.589, 0.148)
+    assert divr[row] == pytest.approx(expected_div, rel=0.02)
+    assert np.abs(grad[2, row]) * DP == pytest.approx(expected_grad, rel=0.02)
+    assert (grad[2, row] < 0).all()  # C grows downwards, into the fluid: the shift -grad C is up
+    before = p.pos.copy()
+    shift_particles(sim, 1e-3)
+    moved = np.abs(p.pos - before)[2, p.nb:][row]
+    assert (moved.min() > 1e-9) if second_row_shifted else (moved.max() == 0.0)
 
 
 @pytest.mark.parametrize("axisymmetric", [False, True])
