@@ -74,9 +74,10 @@ PRESETS = {
 # 0.64); at 2.12 the excess is 3 % and the 100 N heave 0.0124 m (d1_z 0.87). 4.4x the
 # neighbours, a 1.5x longer time step: on one core about the cost per simulated second of
 # 1.41 (Case130 at dp 0.03 m, 28 min of stepping against 30), on both 1.4x (Case130 quick,
-# 411 s against 290 s of stepping). The price: a fixed float's load creeps up ~3 N/s
-# after the settling (dp 0.05 m, +57 N in 19 s; none at 1.41), so a free float drifts
-# up (~1.5 cm over Case063's 100 s). Before the particle shifting, h/dp = 1.70 let the
+# 411 s against 290 s of stepping). The price: a fixed float's load creeps up after the
+# settling (dp 0.05 m, +22 N in 10 s, half what it was before the 2D free-surface
+# threshold of shifting; none at 1.41), so a free float drifts up (~0.8 cm over Case063's
+# 100 s). Before the particle shifting, h/dp = 1.70 let the
 # fluid rows next to the floor slide (a lattice shear instability) within 1 s of a
 # disturbance; with it the fluid stays at rest. Quick runs longer than 30 s (Case063's
 # 100 s multisine) at dp 0.05 m. Particle shifting (A = 2, DualSPHysics' coefficient) keeps
