@@ -290,15 +290,13 @@ def axi_and_3d():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.15 m and h/dp 2.12 (h = 0.32 m: 2.8 h per float radius), both floats "
-                          "ballasted, both with shifting: 1665 vs 1590 N, +4.7 % (at h/dp 1.41 axisymmetric and "
-                          "1.73 in 3D, DualSPHysics' defaults: 1469 vs 1522 N, -3.5 %): at 5.9 dp per float radius the "
-                          "force rises 13 % (r-z) and 4.5 % (3D) from those h to 2.12 dp. A finer 3D run does not "
-                          "fit here (this one: 34,588 particles, 20 min on one core).")
 def test_force_matches_3d_quarter_domain(axi_and_3d):
-    """The fluid force amplitude on the float, axisymmetric vs 3D quarter domain: within 3 %
-    (measured with both floats ballasted, without shifting, at h/dp 1.41 and 1.73: 1535 vs
-    1551 N, 1.0 %; untrimmed 1525 vs 1511 N)."""
+    """The fluid force amplitude on the float, axisymmetric vs 3D quarter domain: within 3 %.
+    Measured on one thread: 1638 vs 1590 N, +3.0 % (2.99). Before the 2D free-surface
+    threshold of shifting left the row below the surface alone, as 3D's already did at this
+    h, 1665 vs 1590 N (+4.7 %); at h/dp 1.41 r-z and 1.73 in 3D, DualSPHysics' defaults,
+    1469 vs 1522 N (-3.5 %): the force moves with h at 2.8 h per float radius. At dp 0.10 m
+    (same h/dp; the 3D run 103,804 particles, 62 min on one core) 1555 vs 1562 N (-0.4 %)."""
     from wectool.metrics import harmonic_fit
 
     (t, _, _, fa), (_, _, _, fb) = axi_and_3d["axi"], axi_and_3d["3d"]
@@ -309,12 +307,14 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.15 m and h/dp 2.12 in both, both floats ballasted, both with "
-                          "shifting: d1_z 0.945, d1_v 0.973, heave amplitude 117 vs 111 mm, mean 16 vs 10 mm (at "
-                          "h/dp 1.41 axisymmetric and 1.73 in 3D: d1_z 0.895, d1_v 0.898). A finer 3D run does "
-                          "not fit here.")
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
-    """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98."""
+    """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98. Measured
+    on one thread: d1_z 0.981, d1_v 0.981, heave amplitude 114 vs 111 mm, mean 8.9 vs 9.6
+    mm (before the 2D free-surface threshold of shifting: 0.945 and 0.973, the r-z float's
+    mean 16 mm; at DualSPHysics' default h in each mode 0.895 and 0.898). Not yet at dp
+    0.10 m (the same h/dp): d1_z 0.951, d1_v 0.954, heave amplitude 106 vs 100 mm; both runs
+    moved less than at 0.15 m, the 3D one by 10 %, the r-z one by 8 % (r-z at dp 0.04 m,
+    the quick preset: 107 mm)."""
     from wectool.metrics import index_of_agreement
 
     (_, za, va, _), (_, zb, vb, _) = axi_and_3d["axi"], axi_and_3d["3d"]
