@@ -87,8 +87,11 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     high, the study's run is at dp = 0.02 m. Measured with the float ballasted to its design
     draft (sph.trim: -199 N, its particle hull carries 2.4 % more than its weight at dp = 0.1
     m; 12 s run, window 7.85-12.0 s): heave 0.0231 m (+15 %), mean +0.1 mm, actuator force 181
-    N (+13 %); d1 z 0.836 -> 0.882, v 0.832 -> 0.881. Before the trim the float rose to a
-    mean +8.7 mm and raw z went the other way (0.776 -> 0.747; about its mean 0.843 -> 0.890)."""
+    N (+13 %); d1 z 0.836 -> 0.882, v 0.832 -> 0.881 with the correction fitted at h/dp 1.41,
+    0.836 -> 0.864 and 0.832 -> 0.862 with the smaller one of h/dp 2.12 and the 2D surface
+    threshold of shifting (Case130 800 N: d1_z 0.918 -> 0.981, b_f 311 N s/m). Before the trim
+    the float rose to a mean +8.7 mm and raw z went the other way (0.776 -> 0.747; about its
+    mean 0.843 -> 0.890)."""
     corr, _ = correction
     scene = load_scene(ROOT / "examples" / "case149_closed_loop.toml")
     hydro = scene_hydro(scene)
