@@ -11,16 +11,18 @@ particles included; gradW_ab = F(r)*r_ab, see :mod:`kernels`):
 applied after each time step, except near the free surface, where grad C points into the
 fluid and the shift would lift the rows below the surface into it: div r_a below 2.75 in
 3D (DualSPHysics' threshold) and 1.75 in 2D. Below a flat surface on the dp lattice the
-rows have (div r, |grad C|*dp) = (1.25, 0.44), (1.85, 0.06), (1.98, 0) at h/dp = 1.41, the
-2D default, and (1.17, 0.33), (1.59, 0.15), (1.91, 0.03) at the axisymmetric presets'
+rows have (div r, |grad C|*dp) = (1.25, 0.44), (1.85, 0.06), (1.98, 0) at h/dp = 1.41,
+DualSPHysics' 2D default, (1.21, 0.39), (1.73, 0.11), (1.98, 0) at 1.70 (coefh 1.2, the
+default here) and (1.17, 0.33), (1.59, 0.15), (1.91, 0.03) at the axisymmetric presets'
 2.12; in 3D at 1.73 (1.93, 0.39), (2.70, 0.11), (2.99, 0), so 2.75 leaves out the second
 row. DualSPHysics' 2D value, 1.5, leaves out only the surface row, which at 2.12 lets the
 second row (|grad C| 0.15/dp) be shifted up into the surface: a fixed float in still
 water (r-z, dp = 0.05 m, 8516 N at rest) then gains 37 N of load in 10 s and the water's
 centre of mass rises 0.37 mm (potential energy the shift puts in); with 1.75, which leaves
-out the second row at 2.12 and keeps it at 1.41, 22 N and 0.10 mm. (The rest of that
-creep goes with the delta-SPH density diffusion: 9 N at delta = 0.05, 32 N at 0.2.) Near a wall the boundary particles fill the kernel, so a fluid particle
-that has come closer than the lattice spacing is moved back out.
+out the second row at 2.12 (and at 1.70, as 3D does at 1.73) and keeps it at 1.41, 22 N and
+0.10 mm. (The rest of that creep goes with the delta-SPH density diffusion: 9 N at delta
+= 0.05, 32 N at 0.2.) Near a wall the boundary particles fill the kernel, so a fluid
+particle that has come closer than the lattice spacing is moved back out.
 
 Why it matters most in the axisymmetric mode: a ring's meridian area there is m*w_b/rho_b
 with w = r0/r (see :mod:`axisymmetric`), and rings with w from 0.3 to 2 lie side by side
