@@ -245,9 +245,9 @@ def test_free_decay_period_matches_linear_model(tmp_path):
 @pytest.mark.slow
 @pytest.mark.xfail(reason="measured at dp 0.025 m, one thread, with the 2D free-surface threshold of shifting (div r "
                           "1.75): d1_z 0.9497, heave amplitude 13.6 vs 14.4 mm linear (97,833 steps, 47 min); with "
-                          "the old threshold 1.5 it passed at 0.952 (13.8 mm). The threshold halves the load creep "
-                          "and brings the 3D quarter-domain comparison within its bounds; here it costs 1.5 % of "
-                          "the heave amplitude.")
+                          "the old threshold 1.5 it passed at 0.952 (13.8 mm). At dp 0.05 m the heave moves by "
+                          "+-0.4 mm with the threshold, not monotonically (1.5: 12.4, 1.6: 11.6, 1.65: 12.1, "
+                          "1.75: 11.7 mm), so the 0.2 mm here is within that scatter.")
 def test_small_amplitude_against_linear_model(tmp_path):
     """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
     d1 >= 0.95 (the linear regime, where viscosity is negligible). The heave (0.014 m) is

@@ -70,8 +70,10 @@ def test_even_lattice_is_not_shifted(axisymmetric):
     assert np.abs(p.pos - before)[:, p.nb:][:, inner | surface].max() < 1e-9
 
 
-@pytest.mark.parametrize("coefh, second_row_shifted", [(1.0, True), (1.5, False)])
-def test_the_row_below_the_surface_is_left_alone_at_wide_kernels(coefh, second_row_shifted):
+@pytest.mark.parametrize("coefh, expected_div, expected_grad, second_row_shifted",
+                         [(1.0, 1.852, 0.060, True), (1.5, 1.589, 0.148, False)])
+def test_the_row_below_the_surface_is_left_alone_at_wide_kernels(coefh, expected_div, expected_grad,
+                                                                 second_row_shifted):
     """The row below the surface row: at h/dp = 1.41 (coefh 1.0) its kernel is nearly whole
     (div r 1.85, |grad C| 0.06/dp) and it is shifted, as in DualSPHysics; at the
     axisymmetric presets' h/dp = 2.12 (coefh 1.5) the surface cuts its kernel (div r 1.59,
@@ -83,7 +85,6 @@ def test_the_row_below_the_surface_is_left_alone_at_wide_kernels(coefh, second_r
     pos = p.pos[:, p.nb:]
     h = sim.settings.h
     row = (pos[2] < -DP) & (pos[2] > -2 * DP) & (pos[0] > 2 * h) & (pos[0] < 0.6 - 2 * h)
-    expected_div, expected_grad = (1.852, 0.060) if coefh == 1.0 else (1.589, 0.148)
     assert divr[row] == pytest.approx(expected_div, rel=0.02)
     assert np.abs(grad[2, row]) * DP == pytest.approx(expected_grad, rel=0.02)
     assert (grad[2, row] < 0).all()  # C grows downwards, into the fluid: the shift -grad C is up

@@ -102,7 +102,8 @@ def test_case130_quick_against_linear_model(tmp_path):
     # round-off, 18.46 s; with the float ballasted, on both cores, 25.8 s (d1_z 0.896; fluid
     # pressed through the walls near the axis, see wectool.sph.axisymmetric); with particle
     # shifting the whole 26 s (one thread: d1_z 0.889, d1_v 0.889); at h/dp 2.12 (coefh 1.5, the
-    # lattice no longer stiff below dp) one thread: d1_z 0.939, d1_v 0.955, heave 0.109 of 0.115 m
+    # lattice no longer stiff below dp) one thread: d1_z 0.939, d1_v 0.955, heave 0.109 of 0.115 m;
+    # with the 2D free-surface threshold of shifting d1_z 0.951, d1_v 0.953, heave 0.107 m
     h5, _ = run_scene(scene, tmp_path, progress=False)
     s = read_series(h5)
     attrs = s["attrs"]

@@ -162,8 +162,8 @@ one core (123,254 steps, 12,516 -> 12,547 particles), d1_z 0.907 and d1_v 0.907;
 at dp 0.03 m, its 100 s in 98 min on one core (458,100 steps). At 2.12 the quick preset
 runs Case130's 26 s in 411 s of stepping on both cores (61,869 steps, d1_z 0.939; 0.951
 with the 2D free-surface threshold of shifting, 61,865 steps), and dp 0.03 m in 1,667 s on
-one core (81,538 steps). The shifting costs one pass over the pair lists per step, ~13 % of a step (0.63 of 4.7 ms,
-Case063 quick, one thread, `benchmarks/sph_phases.py`).
+one core (81,538 steps). The shifting costs one pass over the pair lists per step, ~13 %
+of a step (0.63 of 4.7 ms, Case063 quick, one thread, `benchmarks/sph_phases.py`).
 """
 
 from __future__ import annotations

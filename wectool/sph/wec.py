@@ -77,11 +77,11 @@ PRESETS = {
 # 411 s against 290 s of stepping). The price: a fixed float's load creeps up after the
 # settling (dp 0.05 m, +22 N in 10 s, half what it was before the 2D free-surface
 # threshold of shifting; none at 1.41), so a free float drifts up (~0.8 cm over Case063's
-# 100 s). Before the particle shifting, h/dp = 1.70 let the
-# fluid rows next to the floor slide (a lattice shear instability) within 1 s of a
-# disturbance; with it the fluid stays at rest. Quick runs longer than 30 s (Case063's
-# 100 s multisine) at dp 0.05 m. Particle shifting (A = 2, DualSPHysics' coefficient) keeps
-# unequal rings near the axis from pressing fluid through the walls (see axisymmetric)
+# 100 s). Before the particle shifting, h/dp = 1.70 let the fluid rows next to the floor
+# slide (a lattice shear instability) within 1 s of a disturbance; with it the fluid stays
+# at rest. Quick runs longer than 30 s (Case063's 100 s multisine) at dp 0.05 m. Particle
+# shifting (A = 2, DualSPHysics' coefficient) keeps unequal rings near the axis from
+# pressing fluid through the walls (see axisymmetric)
 AXISYMMETRIC_PRESETS = {
     "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.5, "max_duration": math.inf,
               "long_run": 30.0, "long_run_dp": 0.05, "shifting": 2.0},
