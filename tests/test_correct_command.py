@@ -13,14 +13,15 @@ from wectool.scene import scene_from_dict
 
 
 def _raw(**correction):
-    # tiny SPH setting: dp 0.25 m, one period of a 2 Hz force (the pipeline, not the physics)
+    # tiny SPH setting: dp 0.22 m (0.88/4, the waterline on a cell face: an r-z run keeps it),
+    # one period of a 2 Hz force (the pipeline, not the physics)
     return {"scene": {"name": "tiny", "test": "forced_radiation", "method": "sph"},
             "device": {"preset": "wavebot"},
             "force": {"signal": "monochromatic", "amplitude": 800.0, "frequency": 2.0},
             "tank": {"depth": 1.5},
             "bem": {"f_min": 0.2, "f_max": 2.0, "n_freq": 10, "panel_size": 0.15},
             "run": {"duration": 26.0, "dt": 0.005},
-            "sph": {"dp": 0.25, "duration": 0.5, "every": 0.01, "threads": 1},
+            "sph": {"dp": 0.22, "duration": 0.5, "every": 0.01, "threads": 1},
             "correction": {"amplitudes": [400.0, 800.0], **correction}}
 
 
@@ -42,7 +43,7 @@ def test_correct_runs_the_cases_then_reuses_the_cache(tmp_path, monkeypatch, cap
     first = capsys.readouterr().out
     assert first.count("ran and cached") == 2 and "[2/2] tiny_800N_2Hz" in first
     corr = ViscousCorrection.load(out / "correction.h5")
-    assert [r["dp"] for r in corr.provenance["runs"]] == [0.25, 0.25]
+    assert [r["dp"] for r in corr.provenance["runs"]] == [0.22, 0.22]
     assert len(corr.observations["residual"]) == 2
     # the correction's SPH runs become points of the validity map
     assert cli.main(["validity", str(scene), "--correction", str(out / "correction.h5"), "--out", str(out),
@@ -51,7 +52,7 @@ def test_correct_runs_the_cases_then_reuses_the_cache(tmp_path, monkeypatch, cap
     import h5py
 
     with h5py.File(out / "tiny_validity.h5", "r") as f:
-        assert sorted(f["sph"][:, 0]) == [400.0, 800.0] and f.attrs["dp"] == 0.25
+        assert sorted(f["sph"][:, 0]) == [400.0, 800.0] and f.attrs["dp"] == 0.22
 
     import wectool.sph.wec as wec
 

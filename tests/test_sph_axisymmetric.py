@@ -16,7 +16,7 @@ from wectool.device import wavebot
 from wectool.errors import SceneError
 from wectool.scene import scene_from_dict
 from wectool.sph import wec
-from wectool.sph.axisymmetric import ring_masses
+from wectool.sph.axisymmetric import ring_masses, waterline_dp
 from wectool.sph.bodies import RigidBody, hull_shape
 from wectool.sph.settings import Settings
 from wectool.sph.tank import calm_tank
@@ -26,9 +26,10 @@ DEPTH = 1.5
 
 
 def _preset_settings(dp):
-    """Axisymmetric Settings at dp with the quick preset's h and shifting, DEPTH of water."""
+    """Axisymmetric Settings at dp (rounded to the WaveBot's waterline, as wec does) with the
+    quick preset's h and shifting, DEPTH of water."""
     preset = wec.AXISYMMETRIC_PRESETS["quick"]
-    return Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
+    return Settings(dim=2, dp=waterline_dp(wavebot().hull, dp), axisymmetric=True, coefsound=10.0, coefh=preset["coefh"], h_water=DEPTH,
                     shifting=preset["shifting"])
 
 
@@ -88,7 +89,9 @@ def test_hydrostatic_stiffness_below_dp():
     hydrostatic rho*g*A_wp*dz*(1 + A_wp/(A_tank - A_wp)) (the closed tank's level rises)
     within 6 %, the mean of the way down and the way up against the drift of the start and
     end loads. A particle lattice that is stiff below dp fails this: at h/dp = 1.41 it is
-    13 % over (dp 0.05 m), at the presets' 2.12 3 %."""
+    13 % over (dp 0.05 m), at the presets' 2.12 3 % over with the waterline face at 0.90 m
+    (plain dp 0.05 m) and 3.8 % under with it on the hull's 0.88 m (dp 0.0489 m: 610 N
+    against 635 N, one thread)."""
     dp, period, radius = 0.05, 8.0, 3.6
     dev = wavebot()
     s = _preset_settings(dp)
@@ -110,6 +113,24 @@ def test_hydrostatic_stiffness_below_dp():
     expected = s.rho0 * 9.81 * awp * (0.5 * dp) * (1.0 + awp / (math.pi * radius**2 - awp))
     print(f"dz = -dp/2: force rise {rise:.1f} N, hydrostatic {expected:.1f} N (drift {drift:+.1f} N)")
     assert abs(rise / expected - 1.0) < 0.06
+
+
+@pytest.mark.parametrize("dp", [0.05, 0.04, 0.03, 0.025])
+def test_fluid_meets_the_hull_at_its_waterline_radius(dp):
+    """With dp rounded by waterline_dp (as wec does) the face between the hull's outer
+    particle column and the fluid's first, just below the waterline, is the WaveBot's
+    radius 0.88 m, to rounding: the SPH float has the device's waterplane area. The plain
+    lattice at dp 0.05 m puts it at 0.90 m (A_wp 4.6 % too large)."""
+    dev = wavebot()
+    s = _preset_settings(dp)
+    body = RigidBody.from_device(dev, "body", dofs=())
+    tank = calm_tank(s, DEPTH, 3.6, body_shape=hull_shape(dev.hull), body=body)
+    hull, _ = tank.case.groups["body"]
+    fluid = np.concatenate([f[0] for f in tank.case.fluid])
+    band = lambda p: p[(p[:, 2] < 0.0) & (p[:, 2] > -0.1), 0]  # noqa: E731  (the wall above the cone)
+    outer_hull, inner_fluid = band(hull).max() + 0.5 * s.dp, band(fluid).min() - 0.5 * s.dp
+    assert abs(s.dp / dp - 1.0) < 0.5 * dp / 0.88 + 1e-12
+    assert outer_hull == pytest.approx(0.88, abs=1e-9) and inner_fluid == pytest.approx(0.88, abs=1e-9)
 
 
 @pytest.mark.parametrize("r_over_dp", [0.05, 0.25, 0.5, 1.5])

@@ -59,8 +59,9 @@ def test_deep_water_wave_tank_is_refused_clearly(tmp_path):
 
 def test_example_scenes_validate():
     """Both radiation scenes validate on the quick preset; the 100 s multisine gets the
-    coarser dp that fits it into 15 min (0.05 m), the 26 s Case130 keeps 0.04 m. Both run
-    with particle shifting (A = 2, DualSPHysics' coefficient); the 3D tank without."""
+    coarser dp that fits it into 15 min (0.05 m, rounded to 0.88/18 m so the WaveBot's
+    waterline radius is a cell face), the 26 s Case130 keeps 0.04 m (0.88/22). Both run with
+    particle shifting (A = 2, DualSPHysics' coefficient); the 3D tank without."""
     dps = {}
     for name in ("case130_radiation.toml", "case063_multisine.toml"):
         opts = options(wectool.load_scene(EXAMPLES / name))
@@ -69,7 +70,7 @@ def test_example_scenes_validate():
         dps[name] = opts.dp
     three_d = options(wectool.load_scene(EXAMPLES / "case004_fixed.toml"))
     assert not three_d.axisymmetric and three_d.settings(2.0).shifting == 0.0
-    assert dps == {"case130_radiation.toml": 0.04, "case063_multisine.toml": 0.05}
+    assert dps == {"case130_radiation.toml": 0.04, "case063_multisine.toml": pytest.approx(0.88 / 18)}
 
 
 @pytest.mark.parametrize("mode, dp", [("3d", 0.2), ("axisymmetric", 0.1)])

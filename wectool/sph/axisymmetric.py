@@ -145,6 +145,22 @@ ring then feels a heavy neighbour's push through the mean of their areas): the a
 still passed, but at dp 0.05 m a fluid particle was inside the hull at 4.16 s (11.06 s
 without).
 
+The lattice and the waterline. The particles stand on a lattice of columns at
+r = (i + 1/2)*dp; a hull column is one whose centre lies inside the hull, and the fluid
+fills the cells outside, so the fluid meets the hull at the cell face next to the true
+radius, up to dp/2 away. The float's waterline radius sets its hydrostatic stiffness
+(rho*g*pi*R^2), and a heaving float near resonance (Case130 at 0.6 Hz) moves as that and
+its damping allow. At dp 0.05 m the WaveBot's outer column is at 0.875 m and the fluid's
+first at 0.925 m: the SPH float is 0.90 m wide at the waterline, not 0.88 m, and our BEM
+of a 0.90 m float gives Zi(0.6 Hz) = 1783 - 577i N s/m against 1663 - 479i (heave 7.7 %
+less); the face moves with dp, to 0.875 m at dp 0.025 m, 0.87 m at 0.03 m, 0.88 m at
+0.04 m. So an axisymmetric run takes dp rounded to put the face on the waterline radius
+(:func:`waterline_dp`: 0.05 -> 0.0489 m, 0.03 -> 0.0303 m, 0.04 m unchanged; wec applies
+it). Case130 scaled to 100 N at dp 0.05 m, one thread: d1_z 0.881 -> 0.918 against the
+linear model, heave 11.7 -> 13.5 mm (linear 14.4 mm), Zi_SPH = 1821 - 329i N s/m; and
+the trim to the design draft falls from -102 N (-1.2 %) to +1 N. The cone and the flat
+bottom stay staircases of the lattice (their faces are not aligned).
+
 Kept: particle shifting (:mod:`shifting`, DualSPHysics' coefficient A = 2, on in the
 axisymmetric presets). It moves each fluid ring down the gradient of the concentration
 sum_b (m*w_b/rho_b) W_ab, which is where the p_a + p_b pressure force of unequal rings
@@ -186,6 +202,14 @@ def meridian_weights(src, pos, r0, r_min, w):
 def ring_masses(particles, stop: int | None = None) -> np.ndarray:
     """Mass of each particle's ring, 2*pi*r0*m [kg] (of the first ``stop`` particles)."""
     return 2.0 * math.pi * particles.r0[:stop] * particles.mass
+
+
+def waterline_dp(hull, dp: float) -> float:
+    """dp [m] rounded so the hull's waterline radius R is a whole number of lattice cells,
+    R/round(R/dp) (at least 2): the lattice puts its columns at r = (i + 1/2)*dp, so the
+    face between the hull's outer column and the fluid's first one is then at R."""
+    radius = float(hull.radius_at(0.0)[0]) or hull.max_radius
+    return radius / max(2, round(radius / dp))
 
 
 def why_not(scene) -> str | None:

@@ -37,7 +37,8 @@ interval), threads (numba threads), checkpoint_every [s simulated] (default: non
 (default 600), allow_large (default false). A preset fills what the table leaves out; it depends on the mode (3D
 quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s, 12 s in waves, no shifting; axisymmetric quick: dp 0.04 m
 (0.05 m for runs over 30 s), coefsound 10, coefh 1.5, shifting 2, the whole duration; paper: dp 0.02 m in 3D,
-0.03 m axisymmetric).
+0.03 m axisymmetric). An axisymmetric run rounds dp so the hull's waterline radius is a
+whole number of cells (:func:`~wectool.sph.axisymmetric.waterline_dp`; 0.05 -> 0.0489 m).
 """
 
 from __future__ import annotations
@@ -174,6 +175,10 @@ def options(scene) -> SphOptions:
     intervals = {k: None if raw.get(k, d) is None else check_range(f"sph.{k}", raw.get(k, d), 0.0, None, low_open=True)
                  for k, d in (("checkpoint_every", None), ("checkpoint_wall", 600.0))}
     check_resolution(scene, dp)
+    if axi:  # the hull's waterline on a cell face (see axisymmetric)
+        from .axisymmetric import waterline_dp
+
+        dp = waterline_dp(scene.device.hull, dp)
     defaults = Settings()
     return SphOptions(
         preset=preset, axisymmetric=axi, dp=dp, duration=duration,
