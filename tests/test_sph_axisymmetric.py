@@ -237,7 +237,8 @@ def test_float_released_at_design_draft_stays(tmp_path):
 @pytest.mark.slow
 def test_free_decay_period_matches_linear_model(tmp_path):
     """Released 0.05 m high, the float's decay period is within 5 % of the linear model's
-    (Cummins with the BEM coefficients, the same crossing analysis)."""
+    (Cummins with the BEM coefficients, the same crossing analysis). Measured at dp 0.0489
+    m (0.05 rounded to the waterline): 1.656 s against 1.617 s, +2.4 %."""
     from wectool.model import scene_hydro
     from wectool.sph.wec import fast_prediction
 
@@ -264,18 +265,20 @@ def test_free_decay_period_matches_linear_model(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured at dp 0.025 m, one thread, with the 2D free-surface threshold of shifting (div r "
-                          "1.75): d1_z 0.9497, heave amplitude 13.6 vs 14.4 mm linear (97,833 steps, 47 min); with "
-                          "the old threshold 1.5 it passed at 0.952 (13.8 mm). At dp 0.05 m the heave moves by "
-                          "+-0.4 mm with the threshold, not monotonically (1.5: 12.4, 1.6: 11.6, 1.65: 12.1, "
-                          "1.75: 11.7 mm), so the 0.2 mm here is within that scatter.")
+@pytest.mark.xfail(reason="measured at dp 0.025 m (0.88/35 = 0.02514 m with the waterline on a cell face), one "
+                          "thread sharing the machine: d1_z 0.9475, d1_v 0.949, heave amplitude 13.3 vs 14.4 mm linear "
+                          "(18,407 particles, 97,277 steps, 89 min); at 0.025 m before the rounding 0.9497 (13.6 mm), "
+                          "with the old shifting threshold 1.5 0.952 (13.8 mm): the r-z float moves ~7 % less than the "
+                          "linear model at this dp, whatever the waterline")
 def test_small_amplitude_against_linear_model(tmp_path):
     """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
     d1 >= 0.95 (the linear regime, where viscosity is negligible). The heave (0.014 m) is
     below dp, where a lattice stiff below dp shows (see test_hydrostatic_stiffness_below_dp).
     Measured at the presets' h/dp 2.12, one thread: d1_z 0.866 at dp 0.05 m, 0.941 at 0.03 m,
     0.952 at 0.025 m (18,535 particles, 97,838 steps, 48 min; steady heave 14.7 mm against
-    14.4 mm linear, mean drift +1.9 mm by 26 s); at h/dp 1.41 and dp 0.05 m it was 0.644."""
+    14.4 mm linear, mean drift +1.9 mm by 26 s); at h/dp 1.41 and dp 0.05 m it was 0.644.
+    With dp rounded to the waterline (waterline_dp): 0.918 at 0.0489 m (was 0.881 at 0.05 m
+    since the surface threshold of shifting), 0.9475 at 0.02514 m."""
     s = _scene_run(tmp_path, "small", force={"amplitude": 100.0}, sph={"dp": 0.025})
     d1 = s["attrs"]["d1_z"]
     print(f"100 N: d1_z = {d1:.3f}, amplitude SPH {s['attrs']['amplitude_z_sph']:.4f} m, "
