@@ -147,9 +147,11 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
     zi_bem = model_rad.impedance(2 * np.pi * freq)
     z_bem_rad = complex(model_rad.impedance(2 * np.pi * f_rad))
     correction, sph_point, sph_series = None, None, None
-    log.step(f"SPH radiation run {rad_scene.name} (dp = {opts.sph_dp:g} m, {opts.sph_duration:g} s)")
+    from .sph.wec import options as sph_options, read_series
+
+    dp = sph_options(rad_scene).dp  # the run's dp: an r-z run rounds it to the waterline
+    log.step(f"SPH radiation run {rad_scene.name} (dp = {dp:.4g} m, {opts.sph_duration:g} s)")
     if sph:
-        from .sph.wec import read_series
 
         h5, reused = cached_sph(rad_scene, hydro_rad, progress=False)  # an identical earlier run is reused
         if reused:
