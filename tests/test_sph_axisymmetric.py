@@ -320,6 +320,14 @@ def axi_and_3d():
     return out
 
 
+def _late_amplitude(t, x):
+    """Amplitude at the 0.6 Hz forcing of x(t) over the second half of the record."""
+    from wectool.metrics import harmonic_fit
+
+    late = t > t[-1] / 2
+    return abs(harmonic_fit(t[late], x[late], 0.6))
+
+
 QUARTER_AT_6_DP = ("at dp 0.88/6 = 0.1467 m (one thread, 30 min for both runs sharing the machine): force 1709 vs "
                    "1613 N (+6.0 %), d1_z 0.966, d1_v 0.966; at 0.15 m, both waterlines near 0.90 m, it passed (+3.0 "
                    "%, d1 0.981): at six dp per float radius the agreement moves this much with dp")
@@ -335,11 +343,8 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
     h, 1665 vs 1590 N (+4.7 %); at h/dp 1.41 r-z and 1.73 in 3D, DualSPHysics' defaults,
     1469 vs 1522 N (-3.5 %): the force moves with h at 2.8 h per float radius. At dp 0.10 m
     (same h/dp; the 3D run 103,804 particles, 62 min on one core) 1555 vs 1562 N (-0.4 %)."""
-    from wectool.metrics import harmonic_fit
-
     (t, _, _, fa), (_, _, _, fb) = axi_and_3d["axi"], axi_and_3d["3d"]
-    late = t > t[-1] / 2
-    a, b = abs(harmonic_fit(t[late], fa[late], 0.6)), abs(harmonic_fit(t[late], fb[late], 0.6))
+    a, b = _late_amplitude(t, fa), _late_amplitude(t, fb)
     print(f"force amplitude: axisymmetric {a:.0f} N, 3D quarter {b:.0f} N")
     assert abs(a / b - 1.0) < 0.03
 
@@ -349,17 +354,16 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
     """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98. Measured
     on one thread at dp 0.15 m (not yet rounded): d1_z 0.981, d1_v 0.981, heave amplitude
-    114 vs 111 mm, mean 8.9 vs 9.6 mm (before the 2D free-surface threshold of shifting: 0.945 and 0.973, the r-z float's
-    mean 16 mm; at DualSPHysics' default h in each mode 0.895 and 0.898). Not yet at dp
+    114 vs 111 mm, mean 8.9 vs 9.6 mm (before the 2D free-surface threshold of shifting:
+    0.945 and 0.973, the r-z float's mean 16 mm; at DualSPHysics' default h in each mode 0.895 and 0.898). Not yet at dp
     0.10 m (the same h/dp): d1_z 0.951, d1_v 0.954, heave amplitude 106 vs 100 mm; both runs
     moved less than at 0.15 m, the 3D one by 10 %, the r-z one by 8 % (r-z at dp 0.04 m,
     the quick preset: 107 mm)."""
-    from wectool.metrics import harmonic_fit, index_of_agreement
+    from wectool.metrics import index_of_agreement
 
     (t, za, va, _), (_, zb, vb, _) = axi_and_3d["axi"], axi_and_3d["3d"]
     d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
-    late = t > t[-1] / 2
-    amp = [abs(harmonic_fit(t[late], z[late], 0.6)) * 1e3 for z in (za, zb)]
+    amp = [_late_amplitude(t, z) * 1e3 for z in (za, zb)]
     print(f"axisymmetric vs 3D quarter: d1_z = {d1_z:.3f}, d1_v = {d1_v:.3f}, heave amplitude {amp[0]:.0f} vs "
           f"{amp[1]:.0f} mm, mean {za.mean() * 1e3:.1f} vs {zb.mean() * 1e3:.1f} mm")
     assert d1_z >= 0.98 and d1_v >= 0.98

@@ -152,7 +152,6 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
     dp = sph_options(rad_scene).dp  # the run's dp: an r-z run rounds it to the waterline
     log.step(f"SPH radiation run {rad_scene.name} (dp = {dp:.4g} m, {opts.sph_duration:g} s)")
     if sph:
-
         h5, reused = cached_sph(rad_scene, hydro_rad, progress=False)  # an identical earlier run is reused
         if reused:
             log.say(f"reused the cached SPH run {h5}")
