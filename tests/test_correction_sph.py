@@ -90,9 +90,10 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     N (+13 %); d1 z 0.836 -> 0.882, v 0.832 -> 0.881 with the correction fitted at h/dp 1.41,
     0.836 -> 0.864 and 0.832 -> 0.862 with the smaller one of h/dp 2.12 and the 2D surface
     threshold of shifting (Case130 800 N: d1_z 0.918 -> 0.981, b_f 311 N s/m; at dp 0.0489 m,
-    the r-z runs still with viscous walls, 0.916 -> 0.944, b_f 187 N s/m; not re-run with
-    the free-slip walls of the presets, which take that wall damping out of the SPH runs and
-    so out of the correction). Before the trim
+    the r-z runs with viscous walls, 0.916 -> 0.944, b_f 187 N s/m). With the presets'
+    free-slip r-z walls, which take that wall damping out of the SPH runs and so out of the
+    correction: Case130 800 N 0.942 -> 0.970, b_f 111 N s/m, Cd 0.186; Case149 d1 z 0.836 ->
+    0.849, v 0.832 -> 0.846 (both tests 81 min, one thread beside another run). Before the trim
     the float rose to a mean +8.7 mm and raw z went the other way (0.776 -> 0.747; about its
     mean 0.843 -> 0.890)."""
     corr, _ = correction
