@@ -326,10 +326,11 @@ def _late_amplitude(t, x):
     return abs(harmonic_fit(t[late], x[late], 0.6))
 
 
-QUARTER_AT_6_DP = ("measured with the artificial viscosity on the walls in both modes (visco_bound 1; not re-run "
-                   "free-slip): at dp 0.88/6 = 0.1467 m (one thread, 30 min for both runs sharing the machine): force 1709 vs "
-                   "1613 N (+6.0 %), d1_z 0.966, d1_v 0.966; at 0.15 m, both waterlines near 0.90 m, it passed (+3.0 "
-                   "%, d1 0.981): at six dp per float radius the agreement moves this much with dp")
+QUARTER_AT_6_DP = ("at dp 0.88/6 = 0.1467 m, free-slip walls in both modes (both cores, 18 min): force 1780 vs 1664 "
+                   "N (+7.0 %), d1_z 0.939, d1_v 0.942, heave 133 vs 118 mm; with viscous walls +6.0 %, d1 0.966. Six "
+                   "dp per float radius is too coarse for the r-z run: over 0.147, 0.098, 0.073, 0.049 m its heave is "
+                   "134, 118, 102, 106 mm (linear 117 mm); a 3D reference at 0.05 m (~0.8 M particles) is beyond "
+                   "this machine")
 
 
 @pytest.mark.slow
