@@ -337,7 +337,7 @@ QUARTER_AT_6_DP = ("at dp 0.88/6 = 0.1467 m, free-slip walls in both modes (both
 @pytest.mark.xfail(reason=QUARTER_AT_6_DP)
 def test_force_matches_3d_quarter_domain(axi_and_3d):
     """The fluid force amplitude on the float, axisymmetric vs 3D quarter domain: within 3 %.
-    Measured on one thread at dp 0.15 m (the r-z run not yet rounded to the waterline): 1638
+    Measured with viscous walls, on one thread at dp 0.15 m (the r-z run not yet rounded to the waterline): 1638
     vs 1590 N, +3.0 % (2.99); at 0.1467 m see QUARTER_AT_6_DP. Before the 2D free-surface
     threshold of shifting left the row below the surface alone, as 3D's already did at this
     h, 1665 vs 1590 N (+4.7 %); at h/dp 1.41 r-z and 1.73 in 3D, DualSPHysics' defaults,
@@ -353,7 +353,7 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 @pytest.mark.xfail(reason=QUARTER_AT_6_DP)
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
     """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98. Measured
-    on one thread at dp 0.15 m (not yet rounded): d1_z 0.981, d1_v 0.981, heave amplitude
+    with viscous walls, on one thread at dp 0.15 m (not yet rounded): d1_z 0.981, d1_v 0.981, heave amplitude
     114 vs 111 mm, mean 8.9 vs 9.6 mm (before the 2D free-surface threshold of shifting:
     0.945 and 0.973, the r-z float's mean 16 mm; at DualSPHysics' default h in each mode 0.895 and 0.898). Not yet at dp
     0.10 m (the same h/dp): d1_z 0.951, d1_v 0.954, heave amplitude 106 vs 100 mm; both runs
