@@ -6,6 +6,8 @@ images complete the kernel there), the restoring direction of the shift for a pa
 moved off its lattice site, and the free surface, which is left alone.
 """
 
+import math
+
 import numba
 import numpy as np
 import pytest
@@ -13,23 +15,25 @@ import pytest
 from wectool.sph.generator import Case, lattice
 from wectool.sph.runner import Simulation
 from wectool.sph.settings import Settings
-from wectool.sph.shifting import FREE_SURFACE_DIV, concentration_gradient, shift_particles
+from wectool.sph.shifting import concentration_gradient, free_surface_div, shift_particles
 
 DP = 0.05
 
 
-def _block(axisymmetric=False, moved=None, speed=1.0, coefh=1.0):
-    """Fluid on the dp lattice over r (or x) in [0, 0.6] m, z in [-0.6, 0] m, moving at
-    ``speed`` [m/s] along z (the shift scales with |v|); ``moved``: (index, offset) of a
-    particle moved off its site. Returns the simulation (forces evaluated) and the lattice."""
-    s = Settings(dim=2, dp=DP, axisymmetric=axisymmetric, coefsound=10.0, coefh=coefh, h_water=0.6,
+def _block(axisymmetric=False, moved=None, speed=1.0, coefh=1.0, dim=2):
+    """Fluid on the dp lattice over r (or x) in [0, 0.6] m, z in [-0.6, 0] m (in 3D also y
+    in [0, 0.6] m, z in [-0.4, 0] m), moving at ``speed`` [m/s] along z (the shift scales
+    with |v|); ``moved``: (index, offset) of a particle moved off its site. Returns the
+    simulation (forces evaluated) and the lattice."""
+    s = Settings(dim=dim, dp=DP, axisymmetric=axisymmetric, coefsound=10.0, coefh=coefh, h_water=0.6,
                  shifting=2.0)
-    pts = lattice((0.0, 0.0, -0.6), (0.6, 0.0, 0.0), DP, 2)
+    pts = lattice((0.0, 0.0, -0.6), (0.6, 0.0, 0.0), DP, 2) if dim == 2 else \
+        lattice((0.0, 0.0, -0.4), (0.6, 0.6, 0.0), DP, 3)
     if moved is not None:
         pts[moved[0]] += moved[1]
     vel = np.zeros_like(pts)
     vel[:, 2] = speed
-    case = Case(dim=2, dp=DP)
+    case = Case(dim=dim, dp=DP)
     case.add_fluid(pts, velocity=vel)
     return Simulation(case, s), pts
 
@@ -61,7 +65,7 @@ def test_even_lattice_is_not_shifted(axisymmetric):
     assert np.abs(divr[inner] - 2.0).max() < 0.02, divr[inner].min()
     assert np.abs(grad[:, inner]).max() < 1e-6 / DP
     surface = pos[2] > -DP
-    assert divr[surface].max() < FREE_SURFACE_DIV[2]
+    assert divr[surface].max() < free_surface_div(2, round(h / DP, 6))
     if axisymmetric:
         axis = inner & (pos[0] < h)
         assert axis.sum() >= 5  # the first column is in the checks above
@@ -70,22 +74,31 @@ def test_even_lattice_is_not_shifted(axisymmetric):
     assert np.abs(p.pos - before)[:, p.nb:][:, inner | surface].max() < 1e-9
 
 
-@pytest.mark.parametrize("coefh, depth, expected_div, expected_grad, left_alone",
-                         [(1.0, 2, 1.852, 0.060, True), (1.5, 2, 1.589, 0.148, True), (1.5, 3, 1.909, 0.0269, True),
-                          (1.2, 3, 1.980, 0.0022, False)])
-def test_the_rows_below_the_surface_are_left_alone(coefh, depth, expected_div, expected_grad, left_alone):
+@pytest.mark.parametrize("dim, coefh, depth, expected_div, expected_grad, left_alone",
+                         [(2, 1.0, 2, 1.852, 0.060, True), (2, 1.5, 2, 1.589, 0.148, True),
+                          (2, 1.5, 3, 1.909, 0.0269, True), (2, 1.2, 3, 1.980, 0.0022, False),
+                          (3, 1.0, 2, 2.695, 0.109, True), (3, 1.0, 3, 2.986, 0.00215, False),
+                          (3, 1.5 * math.sqrt(2.0 / 3.0), 3, 2.918, 0.0233, True)])
+def test_the_rows_below_the_surface_are_left_alone(dim, coefh, depth, expected_div, expected_grad, left_alone):
     """The rows below the surface row whose kernel the surface cuts, so grad C points into
     the fluid there and the shift would lift them into the surface: the second row at
     h/dp = 1.41 (coefh 1.0: div r 1.85, |grad C| 0.06/dp) and the second and third at the
     axisymmetric presets' 2.12 (coefh 1.5: 1.59 and 0.15/dp, 1.91 and 0.03/dp) are left
     alone; the third at 1.70 (coefh 1.2), whose kernel is nearly whole (div r 1.98,
-    |grad C| 0.002/dp), is shifted (the lattice sums of the 2D Wendland kernel, 2 %)."""
-    sim, _ = _block(coefh=coefh)
+    |grad C| 0.002/dp), is shifted (the lattice sums of the 2D Wendland kernel, 2 %). In
+    3D the second row at DualSPHysics' 1.73 (coefh 1.0: 2.70, 0.11/dp) is left alone and
+    the third (2.99, 0.002/dp) shifted, as with DualSPHysics' threshold 2.75; at 2.12, the
+    quarter-domain runs beside the axisymmetric ones, the third (2.92, 0.023/dp) is left
+    alone too, which 2.75 did not."""
+    sim, _ = _block(coefh=coefh, dim=dim)
     p = sim.particles
     grad, divr = _gradient(sim)
     pos = p.pos[:, p.nb:]
     h = sim.settings.h
     row = (pos[2] < -(depth - 1) * DP) & (pos[2] > -depth * DP) & (pos[0] > 2 * h) & (pos[0] < 0.6 - 2 * h)
+    if dim == 3:
+        row &= (pos[1] > 2 * h) & (pos[1] < 0.6 - 2 * h)
+    assert row.sum() >= 1
     assert divr[row] == pytest.approx(expected_div, rel=0.02)
     assert np.abs(grad[2, row]) * DP == pytest.approx(expected_grad, rel=0.02)
     assert (grad[2, row] < 0).all()  # C grows downwards, into the fluid: the shift -grad C is up

@@ -9,13 +9,19 @@ particles included; gradW_ab = F(r)*r_ab, see :mod:`kernels`):
     delta r_a = -A*h*|v_a|*dt*grad C_a    (A = ``Settings.shifting``, 2 in DualSPHysics)
 
 applied after each time step, except near the free surface, where grad C points into the
-fluid and the shift would lift the rows below the surface into it: div r_a below 2.75 in
-3D (DualSPHysics' threshold) and 1.95 in 2D. Below a flat surface on the dp lattice the
-rows have (div r, |grad C|*dp) = (1.25, 0.44), (1.85, 0.06), (1.98, 0) at h/dp = 1.41,
-DualSPHysics' 2D default, (1.21, 0.39), (1.73, 0.11), (1.98, 0) at 1.70 (coefh 1.2, the
-default here) and (1.17, 0.33), (1.59, 0.15), (1.91, 0.03) at the axisymmetric presets'
-2.12; in 3D at 1.73 (1.93, 0.39), (2.70, 0.11), (2.99, 0), so 2.75 leaves out the second
-row. DualSPHysics' 2D value, 1.5, leaves out only the surface row, which at 2.12 lets the
+fluid and the shift would lift the rows below the surface into it. Which rows those are
+depends on h/dp, so the threshold on div r comes from the lattice itself
+(:func:`free_surface_div`): below a flat surface on the dp lattice each row has its (div r,
+|grad C|*dp), and every row down to the last whose gradient exceeds INTERIOR_GRADIENT is
+left alone, the threshold half-way between that row's div r and the next one's. In 2D
+the rows are (1.25, 0.44), (1.85, 0.06), (1.98, 0) at h/dp = 1.41, DualSPHysics' 2D
+default (threshold 1.92), (1.21, 0.39), (1.73, 0.11), (1.98, 0.002) at 1.70 (coefh 1.2,
+the default here; 1.86) and (1.17, 0.33), (1.59, 0.15), (1.91, 0.03), (2.00, 0) at the
+axisymmetric presets' 2.12 (1.95); in 3D (1.93, 0.39), (2.70, 0.11), (2.99, 0.002) at
+1.73 (2.85; DualSPHysics' 2.75 leaves out the same two rows) and (1.86, 0.33), (2.52,
+0.15), (2.92, 0.02), (3.00, 0) at 2.12, the quarter-domain runs beside the axisymmetric
+ones (2.96; 2.75 lifted the third row, as 1.75 did in 2D). DualSPHysics' 2D value, 1.5,
+leaves out only the surface row, which at 2.12 lets the
 second row (|grad C| 0.15/dp) be shifted up into the surface: a fixed float in still
 water (r-z, dp = 0.05 m, 8516 N at rest) then gains 37 N of load in 10 s and the water's
 centre of mass rises 0.37 mm (potential energy the shift puts in). 1.75 leaves out the
@@ -24,9 +30,7 @@ the centre of mass rises 0.10 mm in 10 s at dp 0.0489 m (from 1 to 7 s after the
 settling, free-slip walls), 0.005 mm with the third row left out too (threshold 2.0); and
 Case130 scaled to 100 N (r-z, dp 0.0489 m), whose moving fluid the shift acts on (it goes with |v|),
 drifted up 2.0 mm by 23 s with 1.75 (d1_z 0.928 against the linear model), 1.2 mm with
-1.95 (d1_z 0.951). So 1.95 leaves out every row whose gradient points into the fluid at
-2.12; at 1.70 it keeps the third row (1.98, grad C 0) and at 1.41 the second (1.85) is
-left out, as 3D leaves out its second. (The rest of the creep goes with the delta-SPH
+1.95 (d1_z 0.951). (The rest of the creep goes with the delta-SPH
 density diffusion: 9 N in 10 s at delta = 0.05, 32 N at 0.2, at 1.75.) Near a wall the
 boundary particles fill the kernel, so a fluid particle that has come closer than the
 lattice spacing is moved back out.
@@ -47,17 +51,43 @@ displacement since the last build is checked at the next neighbour update as any
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba
 import numpy as np
 from numba import njit, prange
 
-from .kernels import wendland_f
+from .kernels import alpha_d, wendland_f
 from .pairlist import sum_threads
 from .physics import AXI, FK, H, MASS
 
-FREE_SURFACE_DIV = {2: 1.95, 3: 2.75}  # div r below this: a particle at or next to the free surface
+INTERIOR_GRADIENT = 0.005  # |grad C|*dp below this on the lattice: a row whose kernel the surface no longer cuts
+
+
+@functools.lru_cache(maxsize=None)
+def free_surface_div(dim: int, h_over_dp: float) -> float:
+    """The div r below which a fluid particle is at or next to the free surface and is not
+    shifted: half-way between the div r of the last row below a flat surface on the dp
+    lattice whose |grad C|*dp exceeds INTERIOR_GRADIENT and the row under it (the Wendland
+    kernel's lattice sums in units of dp, unit volumes; see the module doc)."""
+    h = h_over_dp
+    reach = int(math.ceil(2.0 * h))
+    across = np.arange(-reach, reach + 1, dtype=float)
+    below = -0.5 - np.arange(4 * reach + 8, dtype=float)  # the rows' z, the surface row at -1/2
+    grids = np.meshgrid(across, across, below, indexing="ij") if dim == 3 else \
+        np.meshgrid(across, [0.0], below, indexing="ij")
+    lattice = np.stack([g.ravel() for g in grids], axis=1)
+    fk = -5.0 * alpha_d(h, dim) / h**2
+    rows = []
+    for z in below[:2 * reach + 2]:
+        d = np.array([0.0, 0.0, z]) - lattice
+        r = np.linalg.norm(d, axis=1)
+        near = (r > 0.0) & (r < 2.0 * h)
+        f = fk * (1.0 - 0.5 * r[near] / h) ** 3  # gradW = f*r_vec
+        rows.append((-(f * r[near] ** 2).sum(), abs((f * d[near, 2]).sum())))
+    inner = next(k for k, (_, grad) in enumerate(rows) if k > 0 and grad < INTERIOR_GRADIENT)
+    return 0.5 * (rows[inner - 1][0] + rows[inner][0])
 
 
 @njit(cache=True, parallel=True)
@@ -137,4 +167,4 @@ def shift_particles(sim, dt: float) -> float:
     concentration_gradient(p.nb, p.n, nl.pos, nl.rho, nl.w, *nl.pairs, sim.cst,
                            numba.get_num_threads(), grad, divr)
     return apply_shift(p.pos, p.vel, p.nb, grad, divr, s.shifting * s.h * dt,
-                       FREE_SURFACE_DIV[s.dim])
+                       free_surface_div(s.dim, round(s.h / s.dp, 6)))
