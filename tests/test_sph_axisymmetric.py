@@ -326,13 +326,12 @@ def _late_amplitude(t, x):
     return abs(harmonic_fit(t[late], x[late], 0.6))
 
 
-QUARTER_AT_6_DP = ("at the same dp the r-z float heaves ~12 % more than the 3D one, free-slip walls in both modes: at "
-                   "dp 0.88/6 = 0.1467 m (both cores, 18 min) force 1780 vs 1664 N (+7.0 %), d1_z 0.939, d1_v "
-                   "0.942, heave 133 vs 118 mm; at 0.0978 m (the 3D run 1 h on both cores) +2.0 %, d1_z 0.925, d1_v "
-                   "0.929, 118 vs 105.5 mm (both with the 3D threshold 2.75 of shifting). The r-z run needs twice the "
-                   "resolution: at 0.0489 m its fluid impedance at 0.6 Hz is within 0.5 % of the 3D one at 0.0978 m "
-                   "(d1_v 0.988, d1_z 0.969, force +0.3 %); a 3D reference at 0.049 m (~0.8 M particles) is beyond "
-                   "this machine")
+QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-12 % more than the 3D one, free-slip walls in both modes: at "
+                   "dp 0.88/6 = 0.1467 m (both cores, 18 min; 3D shifting threshold 2.75) force 1780 vs 1664 N "
+                   "(+7.0 %), d1_z 0.939, d1_v 0.942, heave 133 vs 118 mm; at 0.0978 m (the 3D run 1 h on both "
+                   "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The r-z run needs twice the "
+                   "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
+                   "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")
 
 
 @pytest.mark.slow
