@@ -20,6 +20,11 @@ def alpha_d(h: float, dim: int) -> float:
     return 7.0 / (4.0 * math.pi * h * h) if dim == 2 else 21.0 / (16.0 * math.pi * h**3)
 
 
+def gradient_constant(h: float, dim: int) -> float:
+    """fk = -5*aD/h^2, the constant of :func:`wendland_f` [1/m^(dim+2)]."""
+    return -5.0 * alpha_d(h, dim) / h**2
+
+
 @njit(cache=True, inline="always")
 def wendland(q, ad):
     """W(q) for q = r/h in [0, 2)."""

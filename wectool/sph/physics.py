@@ -43,7 +43,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .kernels import alpha_d, wendland_f
+from .kernels import alpha_d, gradient_constant, wendland_f
 from .neighbours import NeighbourList
 from .settings import Settings
 
@@ -57,7 +57,7 @@ def constants(s: Settings, c0: float) -> np.ndarray:
     ad = alpha_d(h, s.dim)
     c = np.zeros(15)
     c[[H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI, RMIN, VISCB]] = (
-        h, s.mass, -5.0 * ad / h**2, s.rho0, c0 * c0 * s.rho0 / 7.0, c0, s.alpha,
+        h, s.mass, gradient_constant(h, s.dim), s.rho0, c0 * c0 * s.rho0 / 7.0, c0, s.alpha,
         2.0 * s.delta * h * c0, 0.01 * h * h, -s.gravity, float(s.diffusion == "fourtakas"), ad,
         float(s.axisymmetric), 0.5 * s.dp, s.visco_bound)
     return c

@@ -58,7 +58,8 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .kernels import alpha_d, wendland_f
+from .generator import lattice
+from .kernels import gradient_constant, wendland_f
 from .pairlist import sum_threads
 from .physics import AXI, FK, H, MASS
 
@@ -73,18 +74,15 @@ def free_surface_div(dim: int, h_over_dp: float) -> float:
     kernel's lattice sums in units of dp, unit volumes; see the module doc)."""
     h = h_over_dp
     reach = int(math.ceil(2.0 * h))
-    across = np.arange(-reach, reach + 1, dtype=float)
-    below = -0.5 - np.arange(4 * reach + 8, dtype=float)  # the rows' z, the surface row at -1/2
-    grids = np.meshgrid(across, across, below, indexing="ij") if dim == 3 else \
-        np.meshgrid(across, [0.0], below, indexing="ij")
-    lattice = np.stack([g.ravel() for g in grids], axis=1)
-    fk = -5.0 * alpha_d(h, dim) / h**2
+    depth = 4 * reach + 8  # rows of the lattice, at z = -1/2, -3/2, ...
+    sites = lattice((-reach, -reach, -depth), (reach, reach, 0.0), 1.0, dim, origin=(-0.5, -0.5, 0.0))
+    fk = gradient_constant(h, dim)
     rows = []
-    for z in below[:2 * reach + 2]:
-        d = np.array([0.0, 0.0, z]) - lattice
+    for k in range(2 * reach + 2):
+        d = np.array([0.0, 0.0, -0.5 - k]) - sites
         r = np.linalg.norm(d, axis=1)
         near = (r > 0.0) & (r < 2.0 * h)
-        f = fk * (1.0 - 0.5 * r[near] / h) ** 3  # gradW = f*r_vec
+        f = wendland_f(r[near] / h, fk)  # gradW = f*r_vec
         rows.append((-(f * r[near] ** 2).sum(), abs((f * d[near, 2]).sum())))
     inner = next(k for k, (_, grad) in enumerate(rows) if k > 0 and grad < INTERIOR_GRADIENT)
     return 0.5 * (rows[inner - 1][0] + rows[inner][0])
