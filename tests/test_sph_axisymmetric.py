@@ -165,6 +165,38 @@ def test_continuity_near_the_axis(r_over_dp):
     assert abs(rate / (2 * a + b) - 1.0) < (0.2 if r_over_dp < 1.0 else 0.02), (rate, 2 * a + b)
 
 
+
+@pytest.mark.parametrize("r_lo", [1.0, 0.0])
+def test_pressure_work_balances_between_real_rings(r_lo):
+    """Energy: between real rings the pressure force and the continuity of the module doc
+    are a compatible pair (the pressure work of a pair is the internal energy p/rho^2 drho
+    it stores), so sum_a M_a (v_a.dv_a/dt + p_a/rho_a^2 drho_a/dt) over the pair terms is 0
+    but for the density ratio of a pair (hydrostatic here, ~1e-3 over 2h): measured 5.3e-5 of
+    the pair power sum_a |M_a v_a.dv_a/dt| in water at r = 1-1.5 m with random velocities,
+    4.8e-5 at r = 0-0.5 m. There the pairs with the axis mirror images make energy (5.6e-3 of
+    the pair power in this field; the module doc measures what it does to Case130), and
+    :func:`pressure_work_imbalance` must give the runner's own rates' imbalance."""
+    from wectool.sph.axisymmetric import pressure_work_imbalance
+    from wectool.sph.generator import Case, lattice
+    from wectool.sph.runner import Simulation
+
+    dp = 0.05
+    s = Settings(dim=2, dp=dp, axisymmetric=True, coefsound=10.0, coefh=1.5, h_water=0.5, delta=0.0, alpha=0.0)
+    pts = lattice((r_lo, 0.0, -0.5), (r_lo + 0.5, 0.0, 0.0), dp, 2)
+    vel = np.random.default_rng(1).normal(0.0, 0.1, pts.shape)
+    vel[:, 1] = 0.0
+    case = Case(dim=2, dp=dp)
+    case.add_fluid(pts, velocity=vel, surface=0.0)
+    sim = Simulation(case, s)  # walls none, viscosity and diffusion off: rates are the pair terms
+    p, ring = sim.particles, ring_masses(sim.particles)
+    kinetic = ring * (p.vel[0] * sim.ace[0] + p.vel[2] * (sim.ace[2] + s.gravity))
+    total = (kinetic + ring * sim.pressure() / p.rho ** 2 * sim.drho).sum()
+    real, mirror = pressure_work_imbalance(sim)
+    gross = np.abs(kinetic).sum()
+    print(f"r from {r_lo} m: imbalance real {real / gross:.1e}, mirror {mirror / gross:.1e} of {gross:.0f} W")
+    assert abs(total - mirror) < 5e-4 * gross  # the runner's rates, but for the mirror pairs
+    assert abs(total - real - mirror) < 1e-9 * gross
+
 def _scene(**extra):
     raw = {"scene": {"name": "t", "test": "forced_radiation", "method": "sph"},
            "device": {"preset": "wavebot"},
@@ -326,10 +358,13 @@ def _late_amplitude(t, x):
     return abs(harmonic_fit(t[late], x[late], 0.6))
 
 
-QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-12 % more than the 3D one, free-slip walls in both modes: at "
-                   "dp 0.88/6 = 0.1467 m (both cores, 18 min; 3D shifting threshold 2.75) force 1780 vs 1664 N "
-                   "(+7.0 %), d1_z 0.939, d1_v 0.942, heave 133 vs 118 mm; at 0.0978 m (the 3D run 1 h on both "
-                   "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The r-z run needs twice the "
+QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D one, free-slip walls in both modes: at "
+                   "dp 0.88/6 = 0.1467 m (both cores, 18 min) force 1781 vs 1639 N (+8.7 %), d1_z 0.954, d1_v "
+                   "0.953, heave 134 vs 121 mm; at 0.0978 m (the 3D run 1 h on both "
+                   "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The r-z pairs with the axis mirror "
+                   "images make 3-5 % of the energy the float gives the water at 0.1467 m (1.3-2.5 % at 0.0978 m), "
+                   "and the coarse float is forced at its resonance, where it heaves as 1/damping: removed at every "
+                   "step, 123 and 114 mm (wectool.sph.axisymmetric). The r-z run needs twice the "
                    "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
                    "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")
 

@@ -187,6 +187,38 @@ runs Case130's 26 s in 411 s of stepping on both cores (61,869 steps, d1_z 0.939
 with the 2D free-surface threshold of shifting, 61,865 steps), and dp 0.03 m in 1,667 s on
 one core (81,538 steps). The shifting costs one pass over the pair lists per step, ~13 %
 of a step (0.63 of 4.7 ms, Case063 quick, one thread, `benchmarks/sph_phases.py`).
+
+Energy near the axis. Between real rings the momentum and continuity above are a
+compatible pair: the pressure work of a pair is the internal energy it stores
+(tests/test_sph_axisymmetric.py). The pairs with the axis mirror images are not (their
+compatible momentum would be the gradient of the odd extension of p, zeroth-order wrong
+with the hydrostatic pressure in it; the compatible continuity, the even extension of
+r*w, overstates dw/dz 2-3 times in the first column), and :func:`pressure_work_imbalance`
+measures the energy they make. Case130 (800 N at 0.6 Hz, the quarter-domain test's tank,
+free-slip walls, mean over each of the last two periods): at dp 0.1467 m the mirror pairs
+make +3.5 to +5.9 W and the pairs between real rings (the blend below r_min, the density
+ratio of a pair) +0.1 to +6 W, against the 213-251 W the float gives the water (3-5 %); at
+0.0978 m 2.5-5.3 W of 187-211 W (1.3-2.5 %). The coarse SPH float is forced at its
+resonance (its reactance -omega^2*M - Re(F/z) is ~0 at 0.6 Hz), where it heaves as
+1/damping: so the r-z float heaves more than the 3D quarter domain at the same dp (134 vs
+121 mm at 0.1467 m, 118 vs 109 mm at 0.0978 m). Removing the imbalance at every step
+(scaling the velocities of the fluid within 2h of the axis so that its kinetic energy
+loses it; a thermostat for the diagnosis, not Galilean invariant, not kept) gives 123 mm
+at 0.1467 m (damping 1,503 -> 1,660 N s/m) and 114 mm at 0.0978 m (1,729 -> 1,787 N s/m;
+the 3D run 1,862): most of the gap at 0.1467 m, half of it at 0.0978 m. Closing it needs a
+near-axis formulation that conserves energy, such as the variational one with the hoop
+stress p/(rho*r) (Garcia-Senz & Relano Castillo) that was left out here because it must
+cancel the background pressure. Ruled out for the rest of the gap at 0.0978 m: the tank (a
+radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m);
+the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960).
+The cone's lattice staircase adds mass (added mass from F/z at 0.6 Hz, r-z: 832, 808 kg at
+dp 0.1467, 0.0978 m, 730 at 0.0489; 3D 732 at 0.0978; BEM 696), where a flat-bottomed
+cylinder of the same radius and draft, whose faces lie on the lattice, has 1198, 1060,
+1011 kg at 0.1467, 0.0978, 0.0733 m against BEM's 1083 (its sharp edge sheds vortices,
+damping 1,232-1,509 N s/m against 806). Boundary rings on the hull's level sets instead
+of the lattice (a scratch test) took the WaveBot's to 823 and 764 kg, but left the damping
+(1,727 N s/m at 0.0978 m) and so the heave (117.6 mm), and let the float drift up 17.5 mm:
+not kept.
 """
 
 from __future__ import annotations
@@ -217,6 +249,49 @@ def waterline_dp(hull, dp: float) -> float:
     face between the hull's outer column and the fluid's first one is then at R."""
     radius = float(hull.radius_at(0.0)[0]) or hull.max_radius
     return radius / max(2, round(radius / dp))
+
+
+def pressure_work_imbalance(sim) -> tuple[float, float]:
+    """Energy the pressure and continuity pair terms of the fluid make or destroy now [W]:
+    sum_a M_a (v_a.dv_a/dt + p_a/rho_a^2 drho_a/dt) over the fluid-fluid pair terms (no
+    viscosity, diffusion or walls), for the pairs between real rings and for the pairs with
+    axis mirror images. A compatible scheme gives 0 (the pressure work balances the
+    internal energy change, see the module doc); the mirror pairs do not (positive: the
+    scheme feeds the flow). Numpy and a k-d tree: a diagnostic, not for every step."""
+    from scipy.spatial import cKDTree
+
+    from .kernels import gradient_constant
+    from .physics import pressure
+
+    s, p = sim.settings, sim.particles
+    h, m, r_min = s.h, s.mass, 0.5 * s.dp
+    fk = gradient_constant(h, 2)
+    r, z = p.pos[0, p.nb:], p.pos[2, p.nb:]
+    u, w, rho = p.vel[0, p.nb:], p.vel[2, p.nb:], p.rho[p.nb:]
+    pres, r0 = pressure(rho, s, sim.c0), p.r0[p.nb:]
+    weight = r0 / np.maximum(r, r_min)
+    targets = cKDTree(np.c_[r, z])
+    out = []
+    for sign in (1.0, -1.0):  # the real rings, then their images r -> -r, u -> -u
+        pairs = targets.query_ball_tree(cKDTree(np.c_[sign * r, z]), 2.0 * h)
+        a = np.repeat(np.arange(len(r)), [len(q) for q in pairs])
+        b = np.concatenate([np.asarray(q, np.int64) for q in pairs]) if len(a) else a
+        if sign > 0:
+            a, b = a[a != b], b[a != b]
+        dx, dz = r[a] - sign * r[b], z[a] - z[b]
+        q = np.hypot(dx, dz) / h
+        f = fk * (1.0 - 0.5 * q) ** 3  # F(r) of the Wendland gradient
+        mw = m * weight[b]
+        coef = (pres[a] + pres[b]) / (rho[a] * rho[b]) * f
+        inv = 1.0 / np.maximum(r[a], r_min)
+        ta, sb = r[a] * inv, sign * r[b] * inv
+        ub = sign * u[b]
+        blend = 2.0 * (u[a] - ub) * dx + (w[a] - w[b]) * dz
+        div = (ta * u[a] - sb * ub) * dx + (ta * w[a] - sb * w[b]) * dz + (1.0 - ta) * blend
+        ring = 2.0 * math.pi * r0[a] * m
+        power = ring * mw * (-coef * (u[a] * dx + w[a] * dz) + pres[a] / rho[a] ** 2 * f * div)
+        out.append(float(power.sum()))
+    return out[0], out[1]
 
 
 def why_not(scene) -> str | None:
