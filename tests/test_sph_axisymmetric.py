@@ -363,8 +363,9 @@ QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D 
                    "0.953, heave 134 vs 121 mm; at 0.0978 m (the 3D run 1 h on both "
                    "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The r-z pairs with the axis mirror "
                    "images make 3-5 % of the energy the float gives the water at 0.1467 m (1.3-2.5 % at 0.0978 m), "
-                   "and the coarse float is forced at its resonance, where it heaves as 1/damping: removed at every "
-                   "step, 123 and 114 mm (wectool.sph.axisymmetric). The r-z run needs twice the "
+                   "and the coarse float is forced at its resonance, where it heaves as 1/damping: taken out of the "
+                   "near-axis fluid's motion at every step, 123 and 114 mm (a lead, see wectool.sph.axisymmetric). "
+                   "The r-z run needs twice the "
                    "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
                    "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")
 

@@ -201,14 +201,17 @@ ratio of a pair) +0.1 to +6 W, against the 213-251 W the float gives the water (
 0.0978 m 2.5-5.3 W of 187-211 W (1.3-2.5 %). The coarse SPH float is forced at its
 resonance (its reactance -omega^2*M - Re(F/z) is ~0 at 0.6 Hz), where it heaves as
 1/damping: so the r-z float heaves more than the 3D quarter domain at the same dp (134 vs
-121 mm at 0.1467 m, 118 vs 109 mm at 0.0978 m). Removing the imbalance at every step
-(scaling the velocities of the fluid within 2h of the axis so that its kinetic energy
-loses it; a thermostat for the diagnosis, not Galilean invariant, not kept) gives 123 mm
-at 0.1467 m (damping 1,503 -> 1,660 N s/m) and 114 mm at 0.0978 m (1,729 -> 1,787 N s/m;
-the 3D run 1,862): most of the gap at 0.1467 m, half of it at 0.0978 m. Closing it needs a
-near-axis formulation that conserves energy, such as the variational one with the hoop
-stress p/(rho*r) (Garcia-Senz & Relano Castillo) that was left out here because it must
-cancel the background pressure. Ruled out for the rest of the gap at 0.0978 m: the tank (a
+121 mm at 0.1467 m, 118 vs 109 mm at 0.0978 m): an energy source of 3-5 % is the size of that
+gap. Taking the imbalance out of the kinetic energy of the fluid within 2h of the axis at
+every step (scaling its velocities; a thermostat for the diagnosis, not Galilean
+invariant, not kept) gives 123 mm at 0.1467 m (damping 1,503 -> 1,660 N s/m) and 114 mm at
+0.0978 m (1,729 -> 1,787 N s/m; the 3D run 1,862); putting it back into the internal energy
+instead (a uniform compression rate of that fluid, so the pair terms conserve energy
+exactly) leaves 135 mm at 0.1467 m. The balance cannot say which of the two equations is
+off, so this is a lead, not the proof: the test is a near-axis formulation that conserves
+energy, such as the variational one with the hoop stress p/(rho*r) (Garcia-Senz & Relano
+Castillo) that was left out here because it must cancel the background pressure. Ruled
+out as the cause of the gap: the tank (a
 radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m);
 the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960).
 The cone's lattice staircase adds mass (added mass from F/z at 0.6 Hz, r-z: 832, 808 kg at
