@@ -263,7 +263,7 @@ def pressure_work_imbalance(sim) -> tuple[float, float]:
     scheme feeds the flow). Numpy and a k-d tree: a diagnostic, not for every step."""
     from scipy.spatial import cKDTree
 
-    from .kernels import gradient_constant
+    from .kernels import gradient_constant, wendland_f
     from .physics import pressure
 
     s, p = sim.settings, sim.particles
@@ -282,8 +282,7 @@ def pressure_work_imbalance(sim) -> tuple[float, float]:
         if sign > 0:
             a, b = a[a != b], b[a != b]
         dx, dz = r[a] - sign * r[b], z[a] - z[b]
-        q = np.hypot(dx, dz) / h
-        f = fk * (1.0 - 0.5 * q) ** 3  # F(r) of the Wendland gradient
+        f = wendland_f(np.hypot(dx, dz) / h, fk)  # gradW = f*r_vec
         mw = m * weight[b]
         coef = (pres[a] + pres[b]) / (rho[a] * rho[b]) * f
         inv = 1.0 / np.maximum(r[a], r_min)
