@@ -361,10 +361,9 @@ def _late_amplitude(t, x):
 QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D one, free-slip walls in both modes: at "
                    "dp 0.88/6 = 0.1467 m (both cores, 18 min) force 1781 vs 1639 N (+8.7 %), d1_z 0.954, d1_v "
                    "0.953, heave 134 vs 121 mm; at 0.0978 m (the 3D run 1 h on both "
-                   "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The r-z pairs with the axis mirror "
-                   "images make 3-5 % of the energy the float gives the water at 0.1467 m (1.3-2.5 % at 0.0978 m), "
-                   "and the coarse float is forced at its resonance, where it heaves as 1/damping: taken out of the "
-                   "near-axis fluid's motion at every step, 123 and 114 mm (a lead, see wectool.sph.axisymmetric). "
+                   "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The coarse float is forced at its "
+                   "resonance, where it heaves as 1/damping: the modes differ in damping (1,729 vs 1,862 N s/m at "
+                   "0.0978 m), not in the tank, the walls or the r-z energy balance (wectool.sph.axisymmetric). "
                    "The r-z run needs twice the "
                    "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
                    "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")

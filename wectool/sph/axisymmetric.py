@@ -198,21 +198,18 @@ measures the energy they make. Case130 (800 N at 0.6 Hz, the quarter-domain test
 free-slip walls, mean over each of the last two periods): at dp 0.1467 m the mirror pairs
 make +3.5 to +5.9 W and the pairs between real rings (the blend below r_min, the density
 ratio of a pair) +0.1 to +6 W, against the 213-251 W the float gives the water (3-5 %); at
-0.0978 m 2.5-5.3 W of 187-211 W (1.3-2.5 %). The coarse SPH float is forced at its
-resonance (its reactance -omega^2*M - Re(F/z) is ~0 at 0.6 Hz), where it heaves as
-1/damping: so the r-z float heaves more than the 3D quarter domain at the same dp (134 vs
-121 mm at 0.1467 m, 118 vs 109 mm at 0.0978 m): an energy source of 3-5 % is the size of that
-gap. Taking the imbalance out of the kinetic energy of the fluid within 2h of the axis at
-every step (scaling its velocities; a thermostat for the diagnosis, not Galilean
-invariant, not kept) gives 123 mm at 0.1467 m (damping 1,503 -> 1,660 N s/m) and 114 mm at
-0.0978 m (1,729 -> 1,787 N s/m; the 3D run 1,862); putting it back into the internal energy
-instead (a uniform compression rate of that fluid, so the pair terms conserve energy
-exactly) leaves 135 mm at 0.1467 m. The balance cannot say which of the two equations is
-off, so this is a lead, not the proof: the test is a near-axis formulation that conserves
-energy, such as the variational one with the hoop stress p/(rho*r) (Garcia-Senz & Relano
-Castillo) that was left out here because it must cancel the background pressure. Ruled
-out as the cause of the gap: the tank (a
-radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m);
+0.0978 m 2.5-5.3 W of 187-211 W (1.3-2.5 %). It is not what makes the r-z float heave
+more than the 3D quarter domain at the same dp (134 vs 121 mm at 0.1467 m, 118 vs 109 mm
+at 0.0978 m). That comparison is made at the coarse SPH float's resonance (its reactance
+-omega^2*M - Re(F/z) is ~0 at 0.6 Hz), where it heaves as 1/damping, so any sink of a few
+per cent moves it: taking the imbalance out of the kinetic energy of the fluid within 2h
+of the axis at every step (a thermostat, not kept) gives 123 and 114 mm (damping 1,503 ->
+1,660 and 1,729 -> 1,787 N s/m; the 3D run at 0.0978 m 1,862), but putting it back into
+the internal energy instead (a uniform compression rate of that fluid, so the pair terms
+conserve energy exactly) leaves 135 mm at 0.1467 m, and over h/dp the imbalance does not
+follow the heave: at 1.41 (99 mm) the pair terms make +2.1 and +3.8 W in the two periods,
+at 2.83 (147 mm) they take 11 and 19 W out. Also ruled out as the cause of the gap: the
+tank (a radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m);
 the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960).
 The cone's lattice staircase adds mass (added mass from F/z at 0.6 Hz, r-z: 832, 808 kg at
 dp 0.1467, 0.0978 m, 730 at 0.0489; 3D 732 at 0.0978; BEM 696), where a flat-bottomed
