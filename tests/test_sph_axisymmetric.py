@@ -364,7 +364,7 @@ QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D 
                    "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The coarse float is forced at its "
                    "resonance, where it heaves as 1/damping: the modes differ in damping (1,729 vs 1,862 N s/m at "
                    "0.0978 m), not from the tank, the walls, h, the viscosity, the diffusion or the r-z energy balance; "
-                   "shifting damps the 3D float more (a third of the gap; wectool.sph.axisymmetric). "
+                   "shifting damps the 3D float more (a quarter of the gap; wectool.sph.axisymmetric). "
                    "The r-z run needs twice the "
                    "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
                    "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")

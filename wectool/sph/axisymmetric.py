@@ -213,9 +213,9 @@ tank (a radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 
 the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960);
 h (at h/dp 1.73 in both modes, 0.1467 m: 114 vs 104 mm, force +5.6 %, d1_z 0.955; both
 floats move 17 % from 1.73 to 2.12); the artificial viscosity (alpha 0.005: r-z 115.5,
-3D 104.8 mm) and the delta-SPH diffusion (delta 0.05: 3D 103.5 mm). Shifting is a third
-of it: without it the 3D float heaves 4 % more (107.7 mm; damping 2,016 -> 1,930 N s/m),
-the r-z one 1.5 % (136 vs 134 mm at h/dp 2.12).
+3D 104.8 mm) and the delta-SPH diffusion (delta 0.05: 3D 103.5 mm). Shifting is a quarter
+of it: it damps the 3D float more; without it in both modes (h/dp 1.73) 116.0 vs 107.7 mm
+(+7.7 % instead of +10.4 %, 3D damping 2,016 -> 1,930 N s/m, force +4.7 %, d1_z 0.962).
 The cone's lattice staircase adds mass (added mass from F/z at 0.6 Hz, r-z: 832, 808 kg at
 dp 0.1467, 0.0978 m, 730 at 0.0489; 3D 732 at 0.0978; BEM 696), where a flat-bottomed
 cylinder of the same radius and draft, whose faces lie on the lattice, has 1198, 1060,
