@@ -165,7 +165,6 @@ def test_continuity_near_the_axis(r_over_dp):
     assert abs(rate / (2 * a + b) - 1.0) < (0.2 if r_over_dp < 1.0 else 0.02), (rate, 2 * a + b)
 
 
-
 @pytest.mark.parametrize("r_lo", [1.0, 0.0])
 def test_pressure_work_balances_between_real_rings(r_lo):
     """Energy: between real rings the pressure force and the continuity of the module doc
@@ -196,6 +195,7 @@ def test_pressure_work_balances_between_real_rings(r_lo):
     print(f"r from {r_lo} m: imbalance real {real / gross:.1e}, mirror {mirror / gross:.1e} of {gross:.0f} W")
     assert abs(total - mirror) < 5e-4 * gross  # the runner's rates, but for the mirror pairs
     assert abs(total - real - mirror) < 1e-9 * gross
+
 
 def _scene(**extra):
     raw = {"scene": {"name": "t", "test": "forced_radiation", "method": "sph"},

@@ -208,9 +208,11 @@ of the axis at every step (a thermostat, not kept) gives 123 and 114 mm (damping
 the internal energy instead (a uniform compression rate of that fluid, so the pair terms
 conserve energy exactly) leaves 135 mm at 0.1467 m, and over h/dp the imbalance does not
 follow the heave: at 1.41 (99 mm) the pair terms make +2.1 and +3.8 W in the two periods,
-at 2.83 (147 mm) they take 11 and 19 W out. Also ruled out as the cause of the gap: the
-tank (a radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m);
-the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960);
+at 2.83 (147 mm) they take 11 and 19 W out.
+
+The rest of the same-dp gap to the 3D quarter domain (the r-z damping 7-11 % lower).
+Ruled out: the tank (a radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under
+0.4 mm at 0.1467 m); the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960);
 h (at h/dp 1.73 in both modes, 0.1467 m: 114 vs 104 mm, force +5.6 %, d1_z 0.955; both
 floats move 17 % from 1.73 to 2.12); the artificial viscosity (alpha 0.005: r-z 115.5,
 3D 104.8 mm) and the delta-SPH diffusion (delta 0.05: 3D 103.5 mm). Shifting is a quarter
