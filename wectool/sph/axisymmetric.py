@@ -271,11 +271,11 @@ def pressure_work_imbalance(sim) -> tuple[float, float]:
     from .physics import pressure
 
     s, p = sim.settings, sim.particles
-    h, m, r_min = s.h, s.mass, 0.5 * s.dp
+    h, m, r_min = s.h, s.mass, sim.r_min
     fk = gradient_constant(h, 2)
     r, z = p.pos[0, p.nb:], p.pos[2, p.nb:]
     u, w, rho = p.vel[0, p.nb:], p.vel[2, p.nb:], p.rho[p.nb:]
-    pres, r0 = pressure(rho, s, sim.c0), p.r0[p.nb:]
+    pres, r0, rings = pressure(rho, s, sim.c0), p.r0[p.nb:], ring_masses(p)[p.nb:]
     weight = r0 / np.maximum(r, r_min)
     targets = cKDTree(np.c_[r, z])
     out = []
@@ -294,8 +294,7 @@ def pressure_work_imbalance(sim) -> tuple[float, float]:
         ub = sign * u[b]
         blend = 2.0 * (u[a] - ub) * dx + (w[a] - w[b]) * dz
         div = (ta * u[a] - sb * ub) * dx + (ta * w[a] - sb * w[b]) * dz + (1.0 - ta) * blend
-        ring = 2.0 * math.pi * r0[a] * m
-        power = ring * mw * (-coef * (u[a] * dx + w[a] * dz) + pres[a] / rho[a] ** 2 * f * div)
+        power = rings[a] * mw * (-coef * (u[a] * dx + w[a] * dz) + pres[a] / rho[a] ** 2 * f * div)
         out.append(float(power.sum()))
     return out[0], out[1]
 
