@@ -324,8 +324,12 @@ def axi_and_3d():
     cover a disc of radius 0.876 m, at 0.15 m one of 0.896 m) and the same h (h/dp = 2.12,
     the axisymmetric presets' coefh 1.5; coefh = 1.5*sqrt(2/3) in 3D), axisymmetric and 3D
     quarter domain, both with the presets' particle shifting and free-slip walls: {name: (t, z, v, F)} on one
-    grid from 0.5 s."""
+    grid from 0.5 s. Printed beside: each float's load at rest (before the trim) and the
+    radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half,
+    which tell a float that is hydrodynamically wider (see QUARTER_AT_6_DP)."""
+    from wectool.metrics import harmonic_fit
     from wectool.scene import load_scene
+    from wectool.sph.output import Probe, sample
     from wectool.sph.tank import radiation_tank
 
     scene = load_scene(Path(__file__).resolve().parents[1] / "examples" / "case130_radiation.toml")
@@ -340,13 +344,21 @@ def axi_and_3d():
         sim = tank.simulation()
         sim.settle(1.0)
         body, rows = tank.bodies[0], []
-        body.trim_to(sim)  # ballasted to the design draft, as run_scene does
+        trim = body.trim_to(sim)  # ballasted to the design draft, as run_scene does
+        probes = [Probe(f"eta_{r:g}", "elevation", (r, 0.0, 0.0)) for r in (1.5, 2.0)]
         while sim.t < duration:
             sim.step()
             if sim.steps % 5 == 0:
-                rows.append((sim.t, body.heave, body.heave_velocity, body.fluid_force[2] / body.fraction))
+                eta = sample(sim, probes)
+                rows.append((sim.t, body.heave, body.heave_velocity, body.fluid_force[2] / body.fraction,
+                             *(float(eta[pr.name][0]) for pr in probes)))
         r = np.array(rows).T
         out[name] = tuple([t] + [np.interp(t, r[0], r[i]) for i in (1, 2, 3)])
+        late = r[0] > duration / 2
+        z = harmonic_fit(r[0][late], r[1][late], 0.6)
+        wave = [abs(harmonic_fit(r[0][late], r[k][late], 0.6) / z) for k in (4, 5)]
+        print(f"{name}: rest load {body.mass * body.gravity - trim:.0f} N on a {body.mass * body.gravity:.0f} N "
+              f"float; |eta/z| at 1.5 m {wave[0]:.3f}, at 2 m {wave[1]:.3f}")
     return out
 
 
@@ -359,12 +371,14 @@ def _late_amplitude(t, x):
 
 
 QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D one, free-slip walls in both modes: at "
-                   "dp 0.88/6 = 0.1467 m (both cores, 18 min) force 1781 vs 1639 N (+8.7 %), d1_z 0.954, d1_v "
+                   "dp 0.88/6 = 0.1467 m (both cores, 15 min) force 1781 vs 1639 N (+8.7 %), d1_z 0.954, d1_v "
                    "0.953, heave 134 vs 121 mm; at 0.0978 m (the 3D run 1 h on both "
                    "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The coarse float is forced at its "
                    "resonance, where it heaves as 1/damping: the modes differ in damping (1,729 vs 1,862 N s/m at "
-                   "0.0978 m), not from the tank, the walls, h, the viscosity, the diffusion or the r-z energy balance; "
-                   "shifting damps the 3D float more (a quarter of the gap; wectool.sph.axisymmetric). "
+                   "0.0978 m), and the difference is radiated: per metre of heave the 3D float's wave is 3-5 % higher "
+                   "at r = 1.5-2 m (printed), and an r-z WaveBot 2.9 % wider reproduces the 3D run (h/dp 1.73: d1_z "
+                   "0.982, force +0.3 %): the hull's discretisation on the two lattices at 6 dp per radius, not the "
+                   "tank, the walls, h, the viscosity, the diffusion or the r-z energy balance (wectool.sph.axisymmetric). "
                    "The r-z run needs twice the "
                    "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
                    "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")
