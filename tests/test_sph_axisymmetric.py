@@ -83,6 +83,15 @@ def test_ring_mass_conserved(still_run):
     assert ring_masses(sim.particles).sum() == pytest.approx(mass0, rel=1e-13)
 
 
+def _heaved_float(settings, z, dz_dt, radius, **damping):
+    """The WaveBot in the calm r-z tank of ``radius`` [m] (``damping``: calm_tank's
+    side_damping and bottom_damping [m]), its heave prescribed: z(t) [m], dz/dt(t) [m/s]."""
+    dev = wavebot()
+    body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
+        lambda t: np.array([0.0, 0.0, z(t)]), lambda t: np.array([0.0, 0.0, dz_dt(t)])))
+    return calm_tank(settings, DEPTH, radius, body_shape=hull_shape(dev.hull), body=body, **damping).simulation()
+
+
 def test_hydrostatic_stiffness_below_dp():
     """The float pushed down by dp over 4 s and back over 4 s (a slow half-cosine in heave):
     at dz = -dp/2, where the ramp does not accelerate, the force has risen by the
@@ -96,10 +105,8 @@ def test_hydrostatic_stiffness_below_dp():
     dev = wavebot()
     s = _preset_settings(dp)
     w = 2.0 * math.pi / period
-    body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
-        lambda t: np.array([0.0, 0.0, -0.5 * dp * (1.0 - math.cos(w * t))]),
-        lambda t: np.array([0.0, 0.0, -0.5 * dp * w * math.sin(w * t)])))
-    sim = calm_tank(s, DEPTH, radius, body_shape=hull_shape(dev.hull), body=body).simulation()
+    sim = _heaved_float(s, lambda t: -0.5 * dp * (1.0 - math.cos(w * t)), lambda t: -0.5 * dp * w * math.sin(w * t),
+                        radius)
     sim.settle(1.0)
     f0, loads = sim.forces["body"][2], {k: [] for k in (0.25, 0.75, 1.0)}
     while sim.t < period:
@@ -113,6 +120,54 @@ def test_hydrostatic_stiffness_below_dp():
     expected = s.rho0 * 9.81 * awp * (0.5 * dp) * (1.0 + awp / (math.pi * radius**2 - awp))
     print(f"dz = -dp/2: force rise {rise:.1f} N, hydrostatic {expected:.1f} N (drift {drift:+.1f} N)")
     assert abs(rise / expected - 1.0) < 0.06
+
+
+@pytest.mark.slow
+def test_radiated_wave_carries_the_bem_radiation_damping():
+    """The float heaved at 0.6 Hz, z = Z*sin(w*t) (Z = 0.1 m, ramped in over 2 periods), in
+    Case130's r-z tank (radius 7.2 m, 2.4 m of damping): beyond the evanescent near field
+    (r = 2-3.5 m, k*r = 3-5) its wave is the outgoing one whose energy flux
+    2*pi*r*(rho*g*|eta|^2/2)*c_g carries the BEM's radiation damping B (1,664 N s/m):
+    |eta/z| = w*sqrt(B/(2*pi*r*rho*g*c_g)) within 6 %, and its phase falls by k*dr (the
+    finite-depth wavenumber) within 5 %, over the last 3 s of 8 s. The float's own damping
+    (from its force) is ~20 % over B: the rest is dissipated at the hull, not radiated.
+    Measured at dp 0.0733 m (this test, the presets' h/dp 2.12; 4 min beside another run):
+    |eta/z| +4.6, +0.3, -3.0, -3.2 % at r = 2, 2.5, 3, 3.5 m, k +3.1 %; at 0.0489 m (the
+    quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %, the force's damping 1,988 N s/m and
+    added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73) the r-z
+    wave is -5, -7, -10, -12 % and the 3D quarter domain's +1, 0, -6, -9 %: there the r-z
+    float radiates too little (see QUARTER_AT_6_DP)."""
+    from wectool.bem import solve
+    from wectool.metrics import harmonic_fit
+    from wectool.sph.output import Probe, sample
+    from wectool.waves import group_velocity, wavenumber
+
+    amp, f, duration, radii = 0.1, 0.6, 8.0, (2.0, 2.5, 3.0, 3.5)
+    w, ramp = 2.0 * math.pi * f, 2.0 / f
+    sim = _heaved_float(
+        _preset_settings(0.075), lambda t: amp * min(t / ramp, 1.0) * math.sin(w * t),
+        lambda t: amp * (min(t / ramp, 1.0) * w * math.cos(w * t) + (math.sin(w * t) / ramp if t < ramp else 0.0)),
+        7.2, side_damping=2.4, bottom_damping=0.0)
+    probes = [Probe(f"eta_{r:g}", "elevation", (r, 0.0, 0.0)) for r in radii]
+    sim.settle(1.0)
+    rows = []
+    while sim.t < duration:
+        sim.step()
+        if sim.steps % 5 == 0 and sim.t > duration - 3.0:
+            eta = sample(sim, probes)
+            rows.append([sim.t] + [float(eta[pr.name][0]) for pr in probes])
+    t, *etas = np.array(rows).T
+    z = harmonic_fit(t, amp * np.sin(w * t), f)
+    ratio = np.array([harmonic_fit(t, e, f) / z for e in etas])
+    b = float(solve(wavebot(), [w], depth=DEPTH).radiation_damping.ravel()[0])
+    far = w * np.sqrt(b / (2.0 * math.pi * np.array(radii) * 1000.0 * 9.81 * group_velocity(w, DEPTH)))
+    phase = np.unwrap(np.angle(ratio))
+    k_sph, k = (phase[0] - phase[-1]) / (radii[-1] - radii[0]), float(wavenumber(w, DEPTH))
+    print("|eta/z| SPH / far field of the BEM's B: " + ", ".join(f"r {r:g} m: {a:.3f}/{c:.3f}" for r, a, c in
+                                                                 zip(radii, abs(ratio), far))
+          + f"; k {k_sph:.3f} vs {k:.3f} 1/m")
+    assert np.all(np.abs(abs(ratio) / far - 1.0) < 0.06)
+    assert abs(k_sph / k - 1.0) < 0.05
 
 
 @pytest.mark.parametrize("dp", [0.05, 0.04, 0.03, 0.025])
@@ -377,7 +432,9 @@ QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D 
                    "resonance, where it heaves as 1/damping: the modes differ in damping (1,729 vs 1,862 N s/m at "
                    "0.0978 m), and the difference is radiated: per metre of heave the 3D float's wave is 3-5 % higher "
                    "at r = 1.5-2 m (printed), and an r-z WaveBot 2.9 % wider reproduces the 3D run (h/dp 1.73: d1_z "
-                   "0.982, force +0.3 %): the hull's discretisation on the two lattices at 6 dp per radius, not the "
+                   "0.982, force +0.3 %). Heaved by 0.1 m at 0.6 Hz (test_radiated_wave_carries_the_bem_radiation_"
+                   "damping), the 3D float makes linear theory's wave at r = 2-2.5 m, the r-z one 5-7 % less; the r-z "
+                   "wave is right from dp 0.0733 m: the hull's discretisation on the two lattices at 6 dp per radius, not the "
                    "tank, the walls, h, the viscosity, the diffusion or the r-z energy balance (wectool.sph.axisymmetric). "
                    "The r-z run needs twice the "
                    "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "

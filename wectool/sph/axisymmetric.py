@@ -229,9 +229,14 @@ differs the same way: the 3D float's is 3.1 % above the r-z one's at 0.1467 m (0
 the lattice effect below dp that test_hydrostatic_stiffness_below_dp bounds (3.8 % at
 0.0489 m). At rest the 3D float carries 9,020 N on its 8,417 N weight at 0.1467 m (+7.2
 %; its lattice hole is 1.5 % over the hull's volume), the r-z one 8,459 N; at 0.0978 m
-8,459 and 8,325 N. So the gap is how the hull is discretised on the two lattices at 6-9
-dp per float radius, an error that shrinks with dp (heave +11 % at 0.1467 m, +8 % at 0.0978
-m), not a missing term of the r-z equations.
+8,459 and 8,325 N. Which float is right: heaved by 0.1 m at 0.6 Hz (prescribed, steady over
+5-8 s, no resonance), the 3D float at 0.1467 m makes linear theory's wave at r = 2 and 2.5
+m (|eta/z| 0.373 and 0.331 against 0.370 and 0.331, the outgoing wave that carries the BEM's
+radiation damping), the r-z float 5-7 % less (0.351, 0.308); from dp 0.0733 m on the r-z
+wave is within 5 % of it (tests/test_sph_axisymmetric.py, radiated wave). So the gap is
+how the hull is discretised on the two lattices at 6-9 dp per float radius, where the r-z
+float radiates too little; it shrinks with dp (heave +11 % at 0.1467 m, +8 % at 0.0978 m)
+and is not a missing term of the r-z equations.
 Measured and ruled out as causes before that: the tank (a radius of 10.8 m, or 4.8 m of
 damping, moves the r-z heave by under 0.4 mm at 0.1467 m); the walls (viscous in both
 modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960); h (at h/dp 1.73 in both
