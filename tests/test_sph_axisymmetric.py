@@ -159,10 +159,12 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     t, *etas = np.array(rows).T
     z = harmonic_fit(t, amp * np.sin(w * t), f)
     ratio = np.array([harmonic_fit(t, e, f) / z for e in etas])
-    b = float(solve(wavebot(), [w], depth=DEPTH).radiation_damping.ravel()[0])
-    far = w * np.sqrt(b / (2.0 * math.pi * np.array(radii) * 1000.0 * 9.81 * group_velocity(w, DEPTH)))
+    dev = wavebot()
+    hd = solve(dev, [w], depth=DEPTH)
+    b = float(hd.radiation_damping.ravel()[0])
+    far = w * np.sqrt(b / (2.0 * math.pi * np.array(radii) * hd.rho * dev.g * group_velocity(w, DEPTH, dev.g)))
     phase = np.unwrap(np.angle(ratio))
-    k_sph, k = (phase[0] - phase[-1]) / (radii[-1] - radii[0]), float(wavenumber(w, DEPTH))
+    k_sph, k = (phase[0] - phase[-1]) / (radii[-1] - radii[0]), float(wavenumber(w, DEPTH, dev.g))
     print("|eta/z| SPH / far field of the BEM's B: " + ", ".join(f"r {r:g} m: {a:.3f}/{c:.3f}" for r, a, c in
                                                                  zip(radii, abs(ratio), far))
           + f"; k {k_sph:.3f} vs {k:.3f} 1/m")
@@ -381,7 +383,7 @@ def axi_and_3d():
     quarter domain, both with the presets' particle shifting and free-slip walls: {name: (t, z, v, F)} on one
     grid from 0.5 s. Printed beside: each float's load at rest (before the trim) and the
     radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half,
-    which tell a float that is hydrodynamically wider (see QUARTER_AT_6_DP)."""
+    which show which float radiates more (see QUARTER_AT_6_DP)."""
     from wectool.metrics import harmonic_fit
     from wectool.scene import load_scene
     from wectool.sph.output import Probe, sample
