@@ -211,42 +211,42 @@ follow the heave: at 1.41 (99 mm) the pair terms make +2.1 and +3.8 W in the two
 at 2.83 (147 mm) they take 11 and 19 W out.
 
 What the same-dp gap to the 3D quarter domain is (the r-z damping 7-11 % lower): the wave
-the float makes. Case130 in the quarter-domain test's tank at dp 0.1467 m, h/dp 1.73 in both
-modes, free-slip walls, with free-surface probes along x (in 3D along the diagonal too):
-per metre of heave the 3D float radiates a wave 6-7 % higher than the r-z one (|eta/z| at
-0.6 Hz over 3-6 s: 0.426 vs 0.403 at r = 1.5 m, 0.362 vs 0.340 at 2 m, 0.247 vs 0.230 at 3
-m; the diagonal within 1 % of the x axis), with the same phase speed and the same decay
-with r. That is 12-14 % more radiated power, the whole damping gap (2,001 vs 1,787 N s/m):
-the hulls radiate differently; the water does not dissipate differently. At the
-presets' h/dp 2.12 (the quarter-domain test prints it) the 3D wave is 3-5 % higher: 0.362
-vs 0.350 at 1.5 m, 0.295 vs 0.280 at 2 m. An r-z WaveBot
-with every radius 2.9 % larger (dp 0.1509 m, rounded to its waterline) reproduces the 3D
-run of the true one within issue 9's criterion: heave 105.3 vs 103.6 mm, damping 1,935 N
-s/m, |eta/z| 0.425 and 0.355, d1_z 0.982, force +0.3 %. The quasi-static stiffness (the
-float pushed down dp/2 over 8 s at h/dp 2.12, as tests/test_sph_axisymmetric.py does)
-differs the same way: the 3D float's is 3.1 % above the r-z one's at 0.1467 m (0.885 vs
-0.846 of rho*g*A_wp) and 6.7 % at 0.0978 m (1.014 vs 0.937), where the r-z float is the soft one,
-the lattice effect below dp that test_hydrostatic_stiffness_below_dp bounds (3.8 % at
-0.0489 m). At rest the 3D float carries 9,020 N on its 8,417 N weight at 0.1467 m (+7.2
-%; its lattice hole is 1.5 % over the hull's volume), the r-z one 8,459 N; at 0.0978 m
-8,459 and 8,325 N. Which float is right: heaved by 0.1 m at 0.6 Hz (prescribed, steady over
-5-8 s, no resonance), the 3D float at 0.1467 m makes linear theory's wave at r = 2 and 2.5
-m (|eta/z| 0.373 and 0.331 against 0.370 and 0.331, the outgoing wave that carries the BEM's
-radiation damping), the r-z float 5-7 % less (0.351, 0.308); from dp 0.0733 m on the r-z
-wave is within 5 % of it (tests/test_sph_axisymmetric.py, radiated wave). So the gap is
-how the hull is discretised on the two lattices at 6-9 dp per float radius, where the r-z
-float radiates too little; it shrinks with dp (heave +11 % at 0.1467 m, +8 % at 0.0978 m)
-and is not a missing term of the r-z equations.
-Measured and ruled out as causes before that: the tank (a radius of 10.8 m, or 4.8 m of
-damping, moves the r-z heave by under 0.4 mm at 0.1467 m); the walls (viscous in both
-modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960); h (at h/dp 1.73 in both
-modes, 0.1467 m: 114 vs 104 mm, force +5.6 %, d1_z 0.955; both floats move 17 % from 1.73
-to 2.12); the artificial viscosity (alpha 0.005: r-z 115.5, 3D 104.8 mm) and the delta-SPH
-diffusion (delta 0.05: 3D 103.5 mm). Shifting moves a quarter of it: without it in both
-modes (h/dp 1.73) 116.0 vs 107.7 mm (+7.7 % instead of +10.4 %, force +4.7 %, d1_z
-0.962). Boundary rings on the hull's level sets instead of the lattice (a scratch test)
-left the r-z damping (1,727 N s/m at 0.0978 m) and so the heave (117.6 mm), and let the
-float drift up 17.5 mm: not kept.
+the float makes. Case130 in the quarter-domain test's tank at dp 0.1467 m, h/dp 1.73 in
+both modes, free-slip walls, with free-surface probes along x (in 3D along the diagonal
+too): per metre of heave the 3D float radiates a wave 6-7 % higher than the r-z one
+(|eta/z| at 0.6 Hz over 3-6 s: 0.426 vs 0.403 at r = 1.5 m, 0.362 vs 0.340 at 2 m, 0.247 vs
+0.230 at 3 m; the diagonal within 1 % of the x axis), with the same phase speed and the
+same decay with r. That is 12-14 % more radiated power, the whole damping gap (2,001 vs
+1,787 N s/m): the hulls radiate differently. At the presets' h/dp 2.12 (the quarter-domain
+test prints it) the 3D wave is 3-5 % higher: 0.362 vs 0.350 at 1.5 m, 0.295 vs 0.280 at 2
+m. An r-z WaveBot with every radius 2.9 % larger (dp 0.1509 m, rounded to its waterline)
+reproduces the 3D run of the true one within issue 9's criterion: heave 105.3 vs 103.6 mm,
+damping 1,935 N s/m, |eta/z| 0.425 and 0.355, d1_z 0.982, force +0.3 %. The quasi-static
+stiffness (the float pushed down dp/2 over 8 s at h/dp 2.12, as
+tests/test_sph_axisymmetric.py does) differs the same way: the 3D float's is 3.1 % above
+the r-z one's at 0.1467 m (0.885 vs 0.846 of rho*g*A_wp) and 6.7 % at 0.0978 m (1.014 vs
+0.937), where the r-z float is the soft one, the lattice effect below dp that
+test_hydrostatic_stiffness_below_dp bounds (3.8 % at 0.0489 m). At rest the 3D float
+carries 9,020 N on its 8,417 N weight at 0.1467 m (+7.2 %; its lattice hole is 1.5 % over
+the hull's volume), the r-z one 8,459 N; at 0.0978 m 8,459 and 8,325 N. Which float is
+right: heaved by 0.1 m at 0.6 Hz (prescribed, steady over 5-8 s, no resonance), the 3D
+float at 0.1467 m makes linear theory's wave at r = 2 and 2.5 m (|eta/z| 0.373 and 0.331
+against 0.370 and 0.331, the outgoing wave that carries the BEM's radiation damping), the
+r-z float 5-7 % less (0.351, 0.308; from the force, damping 1,764 vs 1,690 N s/m and added
+mass 672 vs 722 kg, BEM 1,664 and 696); from dp 0.0733 m on the r-z wave is within 5 % of
+it (tests/test_sph_axisymmetric.py, radiated wave). So the gap is how the hull is
+discretised on the two lattices at 6-9 dp per float radius, where the r-z float radiates
+too little; it shrinks with dp (heave +11 % at 0.1467 m, +8 % at 0.0978 m) and is not a
+missing term of the r-z equations. Measured and ruled out as causes before that: the tank
+(a radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m);
+the walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960); h
+(at h/dp 1.73 in both modes, 0.1467 m: 114 vs 104 mm, force +5.6 %, d1_z 0.955; both floats
+move 17 % from 1.73 to 2.12); the artificial viscosity (alpha 0.005: r-z 115.5, 3D 104.8
+mm) and the delta-SPH diffusion (delta 0.05: 3D 103.5 mm). Shifting moves a quarter of it:
+without it in both modes (h/dp 1.73) 116.0 vs 107.7 mm (+7.7 % instead of +10.4 %, force
++4.7 %, d1_z 0.962). Boundary rings on the hull's level sets instead of the lattice (a
+scratch test) left the r-z damping (1,727 N s/m at 0.0978 m) and so the heave (117.6 mm),
+and let the float drift up 17.5 mm: not kept.
 """
 
 from __future__ import annotations
