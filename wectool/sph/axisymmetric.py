@@ -234,21 +234,23 @@ float at 0.1467 m makes linear theory's wave at r = 2 and 2.5 m (|eta/z| 0.373 a
 against 0.370 and 0.331, the outgoing wave that carries the BEM's radiation damping), the
 r-z float 5-7 % less (0.351, 0.308; from the force, damping 1,764 vs 1,690 N s/m and added
 mass 672 vs 722 kg, BEM 1,664 and 696); from dp 0.0733 m on the r-z wave is within 5 % of
-it (tests/test_sph_axisymmetric.py, radiated wave). So the gap is how the hull is
-discretised on the two lattices at 6-9 dp per float radius, where the r-z float radiates
-too little (its wave at 2 m stays 4-7 % low without shifting, 0.353, without the ring-mass
-exchange, 0.351, at alpha 0.005, 0.355, coefsound 20, 0.343, or with the mDBC corrector,
-0.355); it shrinks with dp (heave +11 % at 0.1467 m, +8 % at 0.0978 m) and is not a missing
-term of the r-z equations. Measured and ruled out as causes before that: the tank (a radius
-of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m); the walls
-(viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960); h (at h/dp
-1.73 in both modes, 0.1467 m: 114 vs 104 mm, force +5.6 %, d1_z 0.955; both floats move 17
-% from 1.73 to 2.12); the artificial viscosity (alpha 0.005: r-z 115.5, 3D 104.8 mm) and
-the delta-SPH diffusion (delta 0.05: 3D 103.5 mm). Shifting moves a quarter of it: without
-it in both modes (h/dp 1.73) 116.0 vs 107.7 mm (+7.7 % instead of +10.4 %, force +4.7 %,
-d1_z 0.962). Boundary rings on the hull's level sets instead of the lattice (a scratch
-test) left the r-z damping (1,727 N s/m at 0.0978 m) and so the heave (117.6 mm), and let
-the float drift up 17.5 mm: not kept.
+it (tests/test_sph_axisymmetric.py, radiated wave). So at 6-9 dp per float radius the r-z
+float radiates too little, and not for its hull's staircase: a flat-bottomed cylinder of
+the same radius and draft, whose faces lie on the r-z lattice, makes 0.243 and 0.200 in
+r-z, 0.262 and 0.220 in 3D, against linear theory's 0.257 and 0.230 at 2 and 2.5 m; the r-z
+discretisation of the flow is what needs the finer dp (its wave at 2 m stays 4-7 % low
+without shifting, 0.353, without the ring-mass exchange, 0.351, at alpha 0.005, 0.355,
+coefsound 20, 0.343, or with the mDBC corrector, 0.355); it shrinks with dp (heave +11 % at
+0.1467 m, +8 % at 0.0978 m) and is not a missing term of the r-z equations. Measured and
+ruled out as causes before that: the tank (a radius of 10.8 m, or 4.8 m of damping, moves
+the r-z heave by under 0.4 mm at 0.1467 m); the walls (viscous in both modes at 0.1467 m:
+126 vs 117 mm, force +8.3 %, d1_z 0.960); h (at h/dp 1.73 in both modes, 0.1467 m: 114 vs
+104 mm, force +5.6 %, d1_z 0.955; both floats move 17 % from 1.73 to 2.12); the artificial
+viscosity (alpha 0.005: r-z 115.5, 3D 104.8 mm) and the delta-SPH diffusion (delta 0.05: 3D
+103.5 mm). Shifting moves a quarter of it: without it in both modes (h/dp 1.73) 116.0 vs
+107.7 mm (+7.7 % instead of +10.4 %, force +4.7 %, d1_z 0.962). Boundary rings on the
+hull's level sets instead of the lattice (a scratch test) left the r-z damping (1,727 N s/m
+at 0.0978 m) and so the heave (117.6 mm), and let the float drift up 17.5 mm: not kept.
 """
 
 from __future__ import annotations
