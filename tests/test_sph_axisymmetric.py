@@ -384,7 +384,6 @@ def axi_and_3d():
     grid from 0.5 s. Printed beside: each float's load at rest (before the trim) and the
     radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half,
     which show which float radiates more (see QUARTER_AT_6_DP)."""
-    from wectool.metrics import harmonic_fit
     from wectool.scene import load_scene
     from wectool.sph.output import Probe, sample
     from wectool.sph.tank import radiation_tank
@@ -411,9 +410,7 @@ def axi_and_3d():
                              *(float(eta[pr.name][0]) for pr in probes)))
         r = np.array(rows).T
         out[name] = tuple([t] + [np.interp(t, r[0], r[i]) for i in (1, 2, 3)])
-        late = r[0] > duration / 2
-        z = harmonic_fit(r[0][late], r[1][late], 0.6)
-        wave = [abs(harmonic_fit(r[0][late], r[k][late], 0.6) / z) for k in (4, 5)]
+        wave = [_late_amplitude(r[0], r[k]) / _late_amplitude(r[0], r[1]) for k in (4, 5)]
         print(f"{name}: rest load {body.mass * body.gravity - trim:.0f} N on a {body.mass * body.gravity:.0f} N "
               f"float; |eta/z| at 1.5 m {wave[0]:.3f}, at 2 m {wave[1]:.3f}")
     return out
