@@ -134,9 +134,9 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     Measured at dp 0.0733 m (this test, the presets' h/dp 2.12; 4 min beside another run):
     |eta/z| +4.6, +0.3, -3.0, -3.2 % at r = 2, 2.5, 3, 3.5 m, k +3.1 %; at 0.0489 m (the
     quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %, the force's damping 1,988 N s/m and
-    added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73) the r-z
-    wave is -5, -7, -10, -12 % and the 3D quarter domain's +1, 0, -6, -9 %: there the r-z
-    float radiates too little (see QUARTER_AT_6_DP)."""
+    added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73; over the
+    last two periods) the r-z wave is -5, -7 % at r = 2, 2.5 m and the 3D quarter domain's
+    -4, -2 %; at h/dp 2.12 both are -16 % at 2 m (see QUARTER_AT_6_DP)."""
     from wectool.bem import solve
     from wectool.metrics import harmonic_fit
     from wectool.sph.output import Probe, sample
@@ -382,8 +382,8 @@ def axi_and_3d():
     the axisymmetric presets' coefh 1.5; coefh = 1.5*sqrt(2/3) in 3D), axisymmetric and 3D
     quarter domain, both with the presets' particle shifting and free-slip walls: {name: (t, z, v, F)} on one
     grid from 0.5 s. Printed beside: each float's load at rest (before the trim) and the
-    radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half,
-    which show which float radiates more (see QUARTER_AT_6_DP)."""
+    radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half
+    (see QUARTER_AT_6_DP)."""
     from wectool.scene import load_scene
     from wectool.sph.output import Probe, sample
     from wectool.sph.tank import radiation_tank
@@ -410,7 +410,8 @@ def axi_and_3d():
                              *(float(eta[pr.name][0]) for pr in probes)))
         r = np.array(rows).T
         out[name] = tuple([t] + [np.interp(t, r[0], r[i]) for i in (1, 2, 3)])
-        wave = [_late_amplitude(r[0], r[k]) / _late_amplitude(r[0], r[1]) for k in (4, 5)]
+        heave = _late_amplitude(r[0], r[1])
+        wave = [_late_amplitude(r[0], r[k]) / heave for k in (4, 5)]
         print(f"{name}: rest load {body.mass * body.gravity - trim:.0f} N on a {body.mass * body.gravity:.0f} N "
               f"float; |eta/z| at 1.5 m {wave[0]:.3f}, at 2 m {wave[1]:.3f}")
     return out
@@ -428,17 +429,15 @@ QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D 
                    "dp 0.88/6 = 0.1467 m (both cores, 15 min) force 1781 vs 1639 N (+8.7 %), d1_z 0.954, d1_v "
                    "0.953, heave 134 vs 121 mm; at 0.0978 m (the 3D run 1 h on both "
                    "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The coarse float is forced at its "
-                   "resonance, where it heaves as 1/damping: the modes differ in damping (1,729 vs 1,862 N s/m at "
-                   "0.0978 m), and the difference is radiated: per metre of heave the 3D float's wave is 3-5 % higher "
-                   "at r = 1.5-2 m (printed), and an r-z WaveBot 2.9 % wider reproduces the 3D run (h/dp 1.73: d1_z "
-                   "0.982, force +0.3 %). Heaved by 0.1 m at 0.6 Hz (test_radiated_wave_carries_the_bem_radiation_"
-                   "damping), the 3D float makes linear theory's wave at r = 2-2.5 m, the r-z one 5-7 % less; the r-z "
-                   "wave is right from dp 0.0733 m (a flat-bottomed cylinder, its faces on the lattice, is 5-13 % low in r-z "
-                   "at 6 dp per radius too): the r-z discretisation of the flow at that dp, not the "
-                   "tank, the walls, h, the viscosity, the diffusion or the r-z energy balance (wectool.sph.axisymmetric). "
-                   "The r-z run needs twice the "
-                   "resolution: at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; "
-                   "a 3D reference at 0.049 m (~0.8 M particles) is beyond this machine")
+                   "resonance, where it heaves as 1/damping, and the modes differ in the damping of the force on the "
+                   "float (1,729 vs 1,862 N s/m at 0.0978 m), not in the wave it makes: heaved by 0.1 m at 0.6 Hz "
+                   "at 0.1467 m both floats make the same wave at r = 1.5-2 m within 1 % over whole periods, while "
+                   "their forces' damping differs by 11-16 % (wectool.sph.axisymmetric). Neither the hull rings' "
+                   "force nor the momentum the fluid takes from them (the r-z ring pair forces are not equal and "
+                   "opposite) reproduces the 3D float's, and an r-z WaveBot 2.9 % wider does (h/dp 1.73: d1_z 0.982, "
+                   "force +0.3 %). The gap shrinks with dp (r-z heave 134, 118, 102, 106 mm at dp 0.1467-0.0489 m): "
+                   "at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %; a 3D "
+                   "run at 0.0733 m (250,040 particles in the quarter) takes ~3 h on both cores")
 
 
 @pytest.mark.slow

@@ -210,47 +210,53 @@ conserve energy exactly) leaves 135 mm at 0.1467 m, and over h/dp the imbalance 
 follow the heave: at 1.41 (99 mm) the pair terms make +2.1 and +3.8 W in the two periods,
 at 2.83 (147 mm) they take 11 and 19 W out.
 
-What the same-dp gap to the 3D quarter domain is (the r-z damping 7-11 % lower): the wave
-the float makes. Case130 in the quarter-domain test's tank at dp 0.1467 m, h/dp 1.73 in
-both modes, free-slip walls, with free-surface probes along x (in 3D along the diagonal
-too): per metre of heave the 3D float radiates a wave 6-7 % higher than the r-z one
-(|eta/z| at 0.6 Hz over 3-6 s: 0.426 vs 0.403 at r = 1.5 m, 0.362 vs 0.340 at 2 m, 0.247 vs
-0.230 at 3 m; the diagonal within 1 % of the x axis), with the same phase speed and the
-same decay with r. That is 12-14 % more radiated power, the whole damping gap (2,001 vs
-1,787 N s/m): the hulls radiate differently. At the presets' h/dp 2.12 (the quarter-domain
-test prints it) the 3D wave is 3-5 % higher: 0.362 vs 0.350 at 1.5 m, 0.295 vs 0.280 at 2
-m. An r-z WaveBot with every radius 2.9 % larger (dp 0.1509 m, rounded to its waterline)
-reproduces the 3D run of the true one within issue 9's criterion: heave 105.3 vs 103.6 mm,
-damping 1,935 N s/m, |eta/z| 0.425 and 0.355, d1_z 0.982, force +0.3 %. The quasi-static
-stiffness (the float pushed down dp/2 over 8 s at h/dp 2.12, as
-tests/test_sph_axisymmetric.py does) differs the same way: the 3D float's is 3.1 % above
-the r-z one's at 0.1467 m (0.885 vs 0.846 of rho*g*A_wp) and 6.7 % at 0.0978 m (1.014 vs
-0.937), where the r-z float is the soft one, the lattice effect below dp that
-test_hydrostatic_stiffness_below_dp bounds (3.8 % at 0.0489 m). At rest the 3D float
-carries 9,020 N on its 8,417 N weight at 0.1467 m (+7.2 %; its lattice hole is 1.5 % over
-the hull's volume), the r-z one 8,459 N; at 0.0978 m 8,459 and 8,325 N. Which float is
-right: heaved by 0.1 m at 0.6 Hz (prescribed, steady over 5-8 s, no resonance), the 3D
-float at 0.1467 m makes linear theory's wave at r = 2 and 2.5 m (|eta/z| 0.373 and 0.331
-against 0.370 and 0.331, the outgoing wave that carries the BEM's radiation damping), the
-r-z float 5-7 % less (0.351, 0.308; from the force, damping 1,764 vs 1,690 N s/m and added
-mass 672 vs 722 kg, BEM 1,664 and 696); from dp 0.0733 m on the r-z wave is within 5 % of
-it (tests/test_sph_axisymmetric.py, radiated wave). So at 6-9 dp per float radius the r-z
-float radiates too little, and not for its hull's staircase: a flat-bottomed cylinder of
-the same radius and draft, whose faces lie on the r-z lattice, makes 0.243 and 0.200 in
-r-z, 0.262 and 0.220 in 3D, against linear theory's 0.257 and 0.230 at 2 and 2.5 m; the r-z
-discretisation of the flow is what needs the finer dp (its wave at 2 m stays 4-7 % low
-without shifting, 0.353, without the ring-mass exchange, 0.351, at alpha 0.005, 0.355,
-coefsound 20, 0.343, or with the mDBC corrector, 0.355); it shrinks with dp (heave +11 % at
-0.1467 m, +8 % at 0.0978 m) and is not a missing term of the r-z equations. Measured and
-ruled out as causes before that: the tank (a radius of 10.8 m, or 4.8 m of damping, moves
-the r-z heave by under 0.4 mm at 0.1467 m); the walls (viscous in both modes at 0.1467 m:
-126 vs 117 mm, force +8.3 %, d1_z 0.960); h (at h/dp 1.73 in both modes, 0.1467 m: 114 vs
-104 mm, force +5.6 %, d1_z 0.955; both floats move 17 % from 1.73 to 2.12); the artificial
-viscosity (alpha 0.005: r-z 115.5, 3D 104.8 mm) and the delta-SPH diffusion (delta 0.05: 3D
-103.5 mm). Shifting moves a quarter of it: without it in both modes (h/dp 1.73) 116.0 vs
-107.7 mm (+7.7 % instead of +10.4 %, force +4.7 %, d1_z 0.962). Boundary rings on the
-hull's level sets instead of the lattice (a scratch test) left the r-z damping (1,727 N s/m
-at 0.0978 m) and so the heave (117.6 mm), and let the float drift up 17.5 mm: not kept.
+What the same-dp gap to the 3D quarter domain is (the r-z float heaves 8-11 % more): the
+force on the float, not the wave it makes. Heaved by 0.1 m at 0.6 Hz (prescribed, the
+quarter-domain test's tank, dp 0.1467 m, free-slip walls, fitted over the last two whole
+periods of 8 s), both floats make the same wave: |eta/z| at r = 1.5 and 2 m 0.425 and 0.352
+in r-z, 0.428 and 0.355 in 3D at h/dp 1.73; 0.360 and 0.312 in both at the presets' 2.12.
+Fitted period by period over 4-8 s, the 3D wave at 2 m goes from 0.343 to 0.388 (h/dp 1.73;
+the r-z one 0.344 to 0.352): a fit over 5-8 s had put the 3D wave 6 % higher and the r-z
+float in the wrong as radiating too little. For that same wave the force differs: from the force,
+damping 1,630 vs 1,822 N s/m and added mass 712 vs 645 kg at h/dp 1.73, 1,060 vs 1,256 and
+783 vs 821 at 2.12 (BEM 1,664 and 696; the 3D figures move 2-3 % between runs on two
+threads). One reason is in the pair forces between fluid and hull rings: ring a pushes hull
+ring k with m*w_a, k pushes a with m*w_k, so they are not equal and opposite (their ratio is
+r_k/r_a), and the momentum the fluid takes from the hull, -sum_a M_a dv_a/dt over those pairs,
+is not the hull's force sum_k M_k dv_k/dt: 9,895 against 8,584 N on average over the heave
+(h/dp 2.12; at 0.0489 m 8,735 against 8,431 N; the float's weight 8,417 N). Taken as the float's force (a
+scratch option of the kernel), that reaction has the 3D float's damping (1,842 and 1,189 N
+s/m) but not its reactance (added mass 635 and 698 kg): free-floating, the heave 100.6 vs
+103.6 mm at h/dp 1.73 and 118.2 vs 121.4 mm at 2.12, but 8-9 degrees out of phase with the
+3D float, d1_z 0.928 and 0.932; the mean of the two forces 107.0 and 125.5 mm, d1_z 0.959 and
+0.958 (the hull's force: 114.4 and 133.6 mm, the phase within 1 degree, d1_z 0.955 and
+0.954). No way of taking the force from the r-z flow reproduces the 3D float's, and the
+pressure integrated over the hull's surface (a linear fit of the fluid pressure at each
+surface point) cannot arbitrate: it gives 1,130 N s/m in r-z and 768 N s/m along the 3D
+quarter's diagonal, whose pair forces give 1,225. For a flat-bottomed cylinder of the same
+radius and draft, whose faces lie on the r-z lattice, it is the other way round: at h/dp
+1.73 the r-z wave is 4-7 % below the 3D one at 1.5-2.5 m (0.288, 0.244, 0.200 against 0.309,
+0.253, 0.213) and its force's damping 4 % above (1,548 vs 1,488 N s/m). At 6 dp per radius
+the two discretisations differ by several per cent in the near field, and the free float,
+forced at its resonance (its reactance -omega^2*M - Re(F/z) is ~0 at 0.6 Hz), heaves as
+1/damping. An r-z WaveBot with every radius 2.9 % larger (dp 0.1509 m, rounded to its
+waterline) reproduces the 3D run of the true one (h/dp 1.73: heave 105.3 vs 103.6 mm, d1_z
+0.982, force +0.3 %). At rest the 3D float carries 9,020 N on its 8,417 N weight at 0.1467 m
+(+7.2 %; its lattice hole is 1.5 % over the hull's volume), the r-z one 8,459 N; at 0.0978 m
+8,459 and 8,325 N. The quasi-static stiffness (the float pushed down dp/2 over 8 s at h/dp
+2.12, as tests/test_sph_axisymmetric.py does) is 0.885 and 0.846 of rho*g*A_wp (3D, r-z) at
+0.1467 m and 1.014 and 0.937 at 0.0978 m. Measured and ruled out as causes: the tank (a
+radius of 10.8 m, or 4.8 m of damping, moves the r-z heave by under 0.4 mm at 0.1467 m); the
+walls (viscous in both modes at 0.1467 m: 126 vs 117 mm, force +8.3 %, d1_z 0.960); h (both
+floats move 17 % from h/dp 1.73 to 2.12); the artificial viscosity (alpha 0.005: r-z 115.5,
+3D 104.8 mm) and the delta-SPH diffusion (delta 0.05: 3D 103.5 mm); the ring-mass exchange
+and the energy imbalance of the fluid pairs (real and mirror, 2.4 W of the 78 W the float
+gives the water at h/dp 2.12). Shifting moves a quarter of it: without it in both modes (h/dp 1.73) 116.0 vs 107.7 mm
+(+7.7 % instead of +10.4 %, force +4.7 %, d1_z 0.962). Boundary rings on the hull's level
+sets instead of the lattice (a scratch test) left the r-z damping (1,727 N s/m at 0.0978 m)
+and so the heave (117.6 mm), and let the float drift up 17.5 mm: not kept. The gap shrinks
+with dp: the r-z heave is 134, 118, 102 and 106 mm at dp 0.1467, 0.0978, 0.0733 and 0.0489
+m, the 3D one 121 and 109 mm at the first two.
 """
 
 from __future__ import annotations
