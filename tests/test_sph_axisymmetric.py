@@ -129,10 +129,12 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     (r = 2-3.5 m, k*r = 3-5) its wave is the outgoing one whose energy flux
     2*pi*r*(rho*g*|eta|^2/2)*c_g carries the BEM's radiation damping B (1,664 N s/m):
     |eta/z| = w*sqrt(B/(2*pi*r*rho*g*c_g)) within 6 %, and its phase falls by k*dr (the
-    finite-depth wavenumber) within 5 %, over the last 3 s of 8 s. The float's own damping
-    (from its force) is ~20 % over B: the rest is dissipated at the hull, not radiated.
-    Measured at dp 0.0733 m (this test, the presets' h/dp 2.12; 4 min beside another run):
-    |eta/z| +4.6, +0.3, -3.0, -3.2 % at r = 2, 2.5, 3, 3.5 m, k +3.1 %; at 0.0489 m (the
+    finite-depth wavenumber) within 5 %, over the last two whole periods of 8 s. The float's
+    own damping (from its force) is ~20 % over B: the rest is dissipated at the hull, not
+    radiated. Measured at dp 0.0733 m (this test, the presets' h/dp 2.12; 5 min on one
+    thread beside another run): |eta/z| +4.6, 0.0, -5.0, -4.6 % at r = 2, 2.5, 3, 3.5 m, k
+    +4.5 % (fitted over the last 3 s, 1.8 periods: +4.6, +0.3, -3.0, -3.2 %, k +3.1 %, and
+    the figures below); at 0.0489 m (the
     quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %, the force's damping 1,988 N s/m and
     added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73; over the
     last two periods) the r-z wave is -5, -7 % at r = 2, 2.5 m and the 3D quarter domain's
@@ -153,7 +155,7 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     rows = []
     while sim.t < duration:
         sim.step()
-        if sim.steps % 5 == 0 and sim.t > duration - 3.0:
+        if sim.steps % 5 == 0 and sim.t > duration - 2.0 / f:  # two whole periods
             eta = sample(sim, probes)
             rows.append([sim.t] + [float(eta[pr.name][0]) for pr in probes])
     t, *etas = np.array(rows).T
