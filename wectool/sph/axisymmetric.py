@@ -255,8 +255,12 @@ gives the water at h/dp 2.12). Shifting moves a quarter of it: without it in bot
 (+7.7 % instead of +10.4 %, force +4.7 %, d1_z 0.962). Boundary rings on the hull's level
 sets instead of the lattice (a scratch test) left the r-z damping (1,727 N s/m at 0.0978 m)
 and so the heave (117.6 mm), and let the float drift up 17.5 mm: not kept. The gap shrinks
-with dp: the r-z heave is 134, 118, 102 and 106 mm at dp 0.1467, 0.0978, 0.0733 and 0.0489
-m, the 3D one 121 and 109 mm at the first two.
+with dp and turns: the r-z heave is 134, 118, 102 and 106 mm at dp 0.1467, 0.0978, 0.0733 and
+0.0489 m, the 3D one 121 and 109 mm at the first two; at 0.0733 m (the 3D quarter 250,040
+particles, 3.99 s in 98 min on both cores after 25 min of settling) the 3D float heaves 5.7 %
+more over 2.3-4 s (101.2 vs 95.8 mm, the force 6.7 % more; d1_z 0.964, d1_v 0.960 over
+0.5-4 s) while |eta/z| at 1.5 and 2 m is 0.385 and 0.329 in r-z, 0.376 and 0.326 in 3D: at
+the same dp the two modes differ by 5-10 % in the float's force, either way, for the same wave.
 """
 
 from __future__ import annotations
