@@ -134,9 +134,8 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     radiated. Measured at dp 0.0733 m (this test, the presets' h/dp 2.12; 5 min on one
     thread beside another run): |eta/z| +4.6, 0.0, -5.0, -4.6 % at r = 2, 2.5, 3, 3.5 m, k
     +4.5 % (fitted over the last 3 s, 1.8 periods: +4.6, +0.3, -3.0, -3.2 %, k +3.1 %, and
-    the figures below); at 0.0489 m (the
-    quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %, the force's damping 1,988 N s/m and
-    added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73; over the
+    the figures below); at 0.0489 m (the quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %,
+    the force's damping 1,988 N s/m and added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73; over the
     last two periods) the r-z wave is -5, -7 % at r = 2, 2.5 m and the 3D quarter domain's
     -4, -2 %; at h/dp 2.12 both are -16 % at 2 m (see QUARTER_AT_6_DP)."""
     from wectool.bem import solve
@@ -441,7 +440,7 @@ QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D 
                    "at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %. At "
                    "0.0733 m the sign turns: the 3D run (250,040 particles in the quarter; settled in 25 min, "
                    "then 3.99 s in 6,235 steps, 98 min on both cores, stopped there) heaves 5.7 % more than the "
-                   "r-z one over 2.3-4 s (101.2 vs 95.8 mm, force 1556 vs 1458 N, -6.3 % over 2-4 s), d1_z "
+                   "r-z one over 2.3-4 s (101.2 vs 95.8 mm; the force 1556 vs 1458 N, r-z -6.3 %), d1_z "
                    "0.964, d1_v 0.960 over 0.5-4 s, the waves per unit heave at 1.5-2 m within 2.4 %")
 
 
