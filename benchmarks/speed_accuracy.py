@@ -23,8 +23,10 @@ time: Case130 axisymmetric 503 s + 1,010 s, Case149 3D 2,766 s + 5,036 s):
     python benchmarks/speed_accuracy.py --duration Case130=13 Case149=11 \
         --dp Case130=0.04,0.03 Case149=0.1,0.085
 
-(13 s: the axisymmetric Case130 stops at ~18.7 s, see wectool.sph.ringexchange; 11 s
-covers Case149's comparison window from 7.9 s, two wave periods.)
+(13 s: the axisymmetric Case130 then stopped at ~18.7 s; with the ring splitting and the
+shifting it runs its whole 26 s at both dps (2026-12-22: 7 and 22 min on both cores, see
+the README), so --duration Case130=26 is the full case; 11 s covers Case149's comparison
+window from 7.9 s, two wave periods.)
 
     python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp DP | NAME=DP,DP ...] [--duration S | NAME=S ...]
 """
