@@ -26,7 +26,13 @@ time: Case130 axisymmetric 503 s + 1,010 s, Case149 3D 2,766 s + 5,036 s):
 (13 s: the axisymmetric Case130 then stopped at ~18.7 s; with the ring splitting and the
 shifting it runs its whole 26 s at both dps (2026-12-22: 7 and 22 min on both cores, see
 the README), so --duration Case130=26 is the full case; 11 s covers Case149's comparison
-window from 7.9 s, two wave periods.)
+window from 7.9 s, two wave periods.) The full Case130 alone, both cores (2026-12-22):
+
+    python benchmarks/speed_accuracy.py --scenes Case130 --duration Case130=26 --dp Case130=0.04,0.03
+
+SPH 589 s (dp 0.04 m, amplitude error 2.7 %, 1 - d1 0.032 against dp 0.0303 m, 1,362 s);
+the linear models 6.2 % and 0.04, corrected (b_f 127.9 N s/m from the reference) 0.8-0.9 %
+and 0.022, in 0.15-0.6 ms; the BEM meshes 0.26-1.4 s.
 
     python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp DP | NAME=DP,DP ...] [--duration S | NAME=S ...]
 """
