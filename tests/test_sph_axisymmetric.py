@@ -135,9 +135,9 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     thread beside another run): |eta/z| +4.6, 0.0, -5.0, -4.6 % at r = 2, 2.5, 3, 3.5 m, k
     +4.5 % (fitted over the last 3 s, 1.8 periods: +4.6, +0.3, -3.0, -3.2 %, k +3.1 %, and
     the figures below); at 0.0489 m (the quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %,
-    the force's damping 1,988 N s/m and added mass 721 kg (BEM 696). At 0.1467 m (6 dp per float radius, h/dp 1.73; over the
-    last two periods) the r-z wave is -5, -7 % at r = 2, 2.5 m and the 3D quarter domain's
-    -4, -2 %; at h/dp 2.12 both are -16 % at 2 m (see QUARTER_AT_6_DP)."""
+    the force's damping 1,988 N s/m and added mass 721 kg (BEM 696). At 0.1467 m (6 dp per
+    float radius, h/dp 1.73; over the last two periods) the r-z wave is -5, -7 % at r = 2,
+    2.5 m and the 3D quarter domain's -4, -2 %; at h/dp 2.12 both are -16 % at 2 m (see QUARTER_AT_6_DP)."""
     from wectool.bem import solve
     from wectool.metrics import harmonic_fit
     from wectool.sph.output import Probe, sample
