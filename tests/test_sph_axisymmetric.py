@@ -436,12 +436,14 @@ QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D 
                    "their forces' damping differs by 11-16 % (wectool.sph.axisymmetric). Neither the hull rings' "
                    "force nor the momentum the fluid takes from them (the r-z ring pair forces are not equal and "
                    "opposite) reproduces the 3D float's, and an r-z WaveBot 2.9 % wider does (h/dp 1.73: d1_z 0.982, "
-                   "force +0.3 %). The gap shrinks with dp (r-z heave 134, 118, 102, 106 mm at dp 0.1467-0.0489 m): "
+                   "force +0.3 %). The gap shrinks with dp (r-z heave over 3-6 s of 6: 134, 118, 102, 108, 105.5 "
+                   "and 107.5 mm at dp 0.1467, 0.0978, 0.0733, 0.0489, 0.0367 and 0.0303 m): "
                    "at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %. At "
                    "0.0733 m the sign turns: the 3D run (250,040 particles in the quarter; settled in 25 min, "
                    "then 3.99 s in 6,235 steps, 98 min on both cores, stopped there) heaves 5.7 % more than the "
-                   "r-z one over 2.3-4 s (101.2 vs 95.8 mm; the force 1556 vs 1458 N, r-z -6.3 %), d1_z "
-                   "0.964, d1_v 0.960 over 0.5-4 s, the waves per unit heave at 1.5-2 m within 2.4 %")
+                   "r-z one over 2.3-4 s (101.2 vs 95.7 mm; the force 1556 vs 1458 N, r-z -6.3 %), d1_z "
+                   "0.964, d1_v 0.960 over 0.5-4 s, the waves per unit heave at 1.5-2 m within 2.4 %; over 2.3-4 s "
+                   "the r-z float at 0.0489-0.0303 m heaves 100.4-101.9 mm (force 1510-1519 N, -2.4 to -3.0 %)")
 
 
 @pytest.mark.slow

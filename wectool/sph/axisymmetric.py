@@ -254,13 +254,17 @@ and the energy imbalance of the fluid pairs (real and mirror, 2.4 W of the 78 W 
 gives the water at h/dp 2.12). Shifting moves a quarter of it: without it in both modes (h/dp 1.73) 116.0 vs 107.7 mm
 (+7.7 % instead of +10.4 %, force +4.7 %, d1_z 0.962). Boundary rings on the hull's level
 sets instead of the lattice (a scratch test) left the r-z damping (1,727 N s/m at 0.0978 m)
-and so the heave (117.6 mm), and let the float drift up 17.5 mm: not kept. The gap shrinks
-with dp and turns: the r-z heave is 134, 118, 102 and 106 mm at dp 0.1467, 0.0978, 0.0733 and
-0.0489 m, the 3D one 121 and 109 mm at the first two; at 0.0733 m (the 3D quarter 250,040
-particles, 3.99 s in 98 min on both cores after 25 min of settling) the 3D float heaves 5.7 %
-more over 2.3-4 s (101.2 vs 95.8 mm, the force 6.7 % more; d1_z 0.964, d1_v 0.960 over
-0.5-4 s) while |eta/z| at 1.5 and 2 m is 0.385 and 0.329 in r-z, 0.376 and 0.326 in 3D: at
-the same dp the two modes differ by 5-10 % in the float's force, either way, for the same wave.
+and so the heave (117.6 mm), and let the float drift up 17.5 mm: not kept. The gap shrinks with dp
+and turns. Over 3-6 s of a 6 s run (the quarter-domain tests' tank) the r-z heave is 134, 118,
+102, 108, 105.5 and 107.5 mm at dp 0.1467, 0.0978, 0.0733, 0.0489, 0.0367 and 0.0303 m, the 3D
+one 121 and 109 mm at the first two; at 0.0733 m (the 3D quarter 250,040 particles, 3.99 s in
+98 min on both cores after 25 min of settling) the 3D float heaves 5.7 % more over 2.3-4 s
+(101.2 vs 95.7 mm, the force 6.7 % more; d1_z 0.964, d1_v 0.960 over 0.5-4 s) while |eta/z| at
+1.5 and 2 m is 0.385 and 0.329 in r-z, 0.376 and 0.326 in 3D: at the same dp the two modes
+differ by 5-10 % in the float's force, either way, for the same wave. Over that 2.3-4 s the r-z
+float at 0.0489, 0.0367 and 0.0303 m heaves 101.9, 100.4 and 101.3 mm, within 0.7 % of the 3D
+quarter at 0.0733 m, its force (1,510-1,519 N) 2.4-3.0 % under the 3D one's (1,556 N): at
+0.0733 m the 3D float is within 0.7 % of the converged r-z heave, the r-z one 5.5 % under it.
 """
 
 from __future__ import annotations
