@@ -32,7 +32,18 @@ window from 7.9 s, two wave periods.) The full Case130 alone, both cores (2026-1
 
 SPH 589 s (dp 0.04 m, amplitude error 2.7 %, 1 - d1 0.032 against dp 0.0303 m, 1,362 s);
 the linear models 6.2 % and 0.04, corrected (b_f 127.9 N s/m from the reference) 0.8-0.9 %
-and 0.022, in 0.15-0.6 ms; the BEM meshes 0.26-1.4 s.
+and 0.022, in 0.15-0.6 ms; the BEM meshes 0.26-1.4 s. Case149 alone, both cores
+(2026-12-22; the correction the design study fits to its Case130 run at dp 0.0489 m):
+
+    python benchmarks/speed_accuracy.py --scenes Case149 --duration Case149=11 \
+        --dp Case149=0.1,0.085 --correction runs/wavebot_study/correction.h5
+
+SPH 2,101 s (dp 0.1 m, 61,712 particles; one core shared with another run for most of it;
+amplitude error 3.8 %, 1 - d1 0.032 against dp 0.085 m: 99,160 particles, 2,316 s, heave
+23.8 mm; the published 20 mm at 2 cm); the linear models 15 % and 0.16, corrected (b_f 135.6
+N s/m) 10.7-10.9 % and 0.15, in 0.2-0.35 ms; the BEM meshes 0.27-1.4 s, 14-15 %. Both dps
+are coarser than the 0.055 m the 0.11 m wave needs (the run warns: SPH damps a wave spanning
+1.1-1.3 particles), so part of the fast models' error here is the reference's weak wave.
 
     python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp DP | NAME=DP,DP ...] [--duration S | NAME=S ...]
 """

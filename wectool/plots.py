@@ -149,8 +149,7 @@ def speed_accuracy(rows, path, title: str = "") -> Path:
         for value, filled in ((r.amplitude_error, True), (r.one_minus_d1, False)):
             if np.isfinite(value) and value > 0:
                 ax.loglog(r.runtime, value, m, color=color, mfc=color if filled else "none", ms=8)
-        ax.annotate(f"{r.method}: {r.setting}", (r.runtime, max(r.amplitude_error, 1e-6)), fontsize=7,
-                    xytext=(4, 4), textcoords="offset points")
+    _labels_apart(ax, [(r.runtime, max(r.amplitude_error, 1e-6), f"{r.method}: {r.setting}") for r in rows])
     ax.set_xlabel("runtime [s]")
     ax.set_ylabel("error against the reference [-] (filled: amplitude, open: 1 - d1)")
     ax.set_title(title, fontsize=10)
@@ -159,6 +158,27 @@ def speed_accuracy(rows, path, title: str = "") -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)
+
+
+def _labels_apart(ax, points, fontsize: float = 7.0):
+    """Label each (x, y, text) point just above right of it (left of it where the label would
+    leave the axes), moving a label down a line at a time while it would overlap one already
+    placed (labels of near-equal runtimes and errors otherwise print over each other)."""
+    ax.autoscale_view()
+    to_points = 72.0 / ax.figure.dpi
+    right = ax.bbox.x1 * to_points
+    line, char = 1.3 * fontsize, 0.6 * fontsize  # [pt] a label's height and mean character width
+    placed = []  # (x0, x1, y) of each label [pt]
+    for x, y, text in sorted(points, key=lambda p: -p[1]):
+        px, py = (v * to_points for v in ax.transData.transform((x, y)))
+        width = char * len(text)
+        left = px + 4.0 + width > right
+        x0, dy = px - 4.0 - width if left else px + 4.0, 4.0
+        while any(x0 < b1 and b0 < x0 + width and abs(py + dy - by) < line for b0, b1, by in placed):
+            dy -= line
+        placed.append((x0, x0 + width, py + dy))
+        ax.annotate(text, (x, y), fontsize=fontsize, xytext=(-4.0 if left else 4.0, dy), textcoords="offset points",
+                    ha="right" if left else "left")
 
 
 def validity_map(vmap, path, title: str = "") -> Path:
