@@ -264,8 +264,9 @@ one 121 and 109 mm at the first two; at 0.0733 m (the 3D quarter 250,040 particl
 differ by 5-10 % in the float's force, either way, for the same wave. Over that 2.3-4 s the r-z
 float at 0.0489, 0.0367 and 0.0303 m heaves 101.9, 100.4 and 101.3 mm, within 0.7 % of the 3D
 quarter at 0.0733 m, its force (1,510-1,519 N) 2.4-3.0 % under the 3D one's (1,556 N); the
-r-z float at 0.0733 m is 5.5 % under them. Against the r-z run at 0.0303 m, d1_z over 0.5-4 s is 0.881, 0.947, 0.976, 0.996 and 0.996 at dp
-0.1467, 0.0978, 0.0733, 0.0489 and 0.0367 m (d1_v 0.885, 0.947, 0.976, 0.993, 0.995).
+r-z float at 0.0733 m is 5.5 % under them. Against the r-z run at 0.0303 m, d1_z over 0.5-4 s
+is 0.881, 0.947, 0.976, 0.996 and 0.996 at dp 0.1467, 0.0978, 0.0733, 0.0489 and 0.0367 m (d1_v
+0.885, 0.947, 0.976, 0.993, 0.995).
 """
 
 from __future__ import annotations
