@@ -168,17 +168,18 @@ def _labels_apart(ax, points, fontsize: float = 7.0):
     to_points = 72.0 / ax.figure.dpi
     right = ax.bbox.x1 * to_points
     line, char = 1.3 * fontsize, 0.6 * fontsize  # [pt] a label's height and mean character width
+    pad = 4.0  # [pt] from the point to its label
     placed = []  # (x0, x1, y) of each label [pt]
     for x, y, text in sorted(points, key=lambda p: -p[1]):
         px, py = (v * to_points for v in ax.transData.transform((x, y)))
         width = char * len(text)
-        left = px + 4.0 + width > right
-        x0, dy = px - 4.0 - width if left else px + 4.0, 4.0
+        dx = -pad if px + pad + width > right else pad
+        x0, dy = px + dx - (width if dx < 0 else 0.0), pad
         while any(x0 < b1 and b0 < x0 + width and abs(py + dy - by) < line for b0, b1, by in placed):
             dy -= line
         placed.append((x0, x0 + width, py + dy))
-        ax.annotate(text, (x, y), fontsize=fontsize, xytext=(-4.0 if left else 4.0, dy), textcoords="offset points",
-                    ha="right" if left else "left")
+        ax.annotate(text, (x, y), fontsize=fontsize, xytext=(dx, dy), textcoords="offset points",
+                    ha="right" if dx < 0 else "left")
 
 
 def validity_map(vmap, path, title: str = "") -> Path:
