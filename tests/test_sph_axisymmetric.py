@@ -374,9 +374,48 @@ def test_small_amplitude_against_linear_model(tmp_path):
     assert d1 >= 0.95
 
 
+CASE130 = Path(__file__).resolve().parents[1] / "examples" / "case130_radiation.toml"
+
+
+def _quarter_settings(axi):
+    """The 3D quarter-domain Settings that match the axisymmetric ``axi``: the same dp, the
+    same h (h/dp 2.12: coefh*sqrt(2/3) in 3D), shifting and walls."""
+    return Settings(dim=3, dp=axi.dp, coefsound=10.0, coefh=axi.coefh * math.sqrt(2.0 / 3.0), h_water=DEPTH,
+                    shifting=axi.shifting, visco_bound=axi.visco_bound)
+
+
+def _case130_series(settings, duration, radii=(1.5, 2.0)):
+    """Case130 in the quarter-domain tests' tank (14.4 m across, 2.4 m of side damping, no
+    bottom damping) run with ``settings``: settled 1 s, ballasted to the design draft as
+    run_scene does, then to ``duration`` [s]. Returns (rows, rest): rows (columns, every 5th
+    step) t [s], heave [m], heave velocity [m/s], the whole float's heave force [N] and the
+    elevation [m] at each of ``radii`` [m]; rest (the fluid's load on the float at rest,
+    before the trim, and its weight) [N]."""
+    from wectool.scene import load_scene
+    from wectool.sph.output import Probe, sample
+    from wectool.sph.tank import radiation_tank
+
+    scene = load_scene(CASE130)
+    tank = radiation_tank(scene.device, settings, forces=(scene.force,), plan=14.4, side_damping=2.4,
+                          bottom_damping=0.0)
+    sim = tank.simulation()
+    sim.settle(1.0)
+    body, rows = tank.bodies[0], []
+    trim = body.trim_to(sim)
+    probes = [Probe(f"eta_{r:g}", "elevation", (r, 0.0, 0.0)) for r in radii]
+    while sim.t < duration:
+        sim.step()
+        if sim.steps % 5 == 0:
+            eta = sample(sim, probes)
+            rows.append((sim.t, body.heave, body.heave_velocity, body.fluid_force[2] / body.fraction,
+                         *(float(eta[pr.name][0]) for pr in probes)))
+    weight = body.mass * body.gravity
+    return np.array(rows).T, (weight - trim, weight)
+
+
 @pytest.fixture(scope="module")
 def axi_and_3d():
-    """Case130 in the same tank (14.4 m across, 2.4 m of side damping, no bottom damping) at
+    """Case130 in the same tank (:func:`_case130_series`) at
     the same dp (0.15 m, what a quarter domain costs here, rounded to the waterline as the
     r-z runs round it: 0.88/6 = 0.1467 m; the 3D lattice's points inside the hull then
     cover a disc of radius 0.876 m, at 0.15 m one of 0.896 m) and the same h (h/dp = 2.12,
@@ -385,36 +424,17 @@ def axi_and_3d():
     grid from 0.5 s. Printed beside: each float's load at rest (before the trim) and the
     radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half
     (see QUARTER_AT_6_DP)."""
-    from wectool.scene import load_scene
-    from wectool.sph.output import Probe, sample
-    from wectool.sph.tank import radiation_tank
-
-    scene = load_scene(Path(__file__).resolve().parents[1] / "examples" / "case130_radiation.toml")
     dp, duration = 0.15, 6.0
     t = np.arange(0.5, duration - 0.1, 0.01)
     out = {}
-    axi = _preset_settings(dp)  # and the same h and shifting in 3D
-    three_d = Settings(dim=3, dp=axi.dp, coefsound=10.0, coefh=axi.coefh * math.sqrt(2.0 / 3.0), h_water=DEPTH,
-                       shifting=axi.shifting, visco_bound=axi.visco_bound)
-    for name, s in (("axi", axi), ("3d", three_d)):
-        tank = radiation_tank(scene.device, s, forces=(scene.force,), plan=14.4, side_damping=2.4, bottom_damping=0.0)
-        sim = tank.simulation()
-        sim.settle(1.0)
-        body, rows = tank.bodies[0], []
-        trim = body.trim_to(sim)  # ballasted to the design draft, as run_scene does
-        probes = [Probe(f"eta_{r:g}", "elevation", (r, 0.0, 0.0)) for r in (1.5, 2.0)]
-        while sim.t < duration:
-            sim.step()
-            if sim.steps % 5 == 0:
-                eta = sample(sim, probes)
-                rows.append((sim.t, body.heave, body.heave_velocity, body.fluid_force[2] / body.fraction,
-                             *(float(eta[pr.name][0]) for pr in probes)))
-        r = np.array(rows).T
+    axi = _preset_settings(dp)
+    for name, s in (("axi", axi), ("3d", _quarter_settings(axi))):
+        r, (rest, weight) = _case130_series(s, duration)
         out[name] = tuple([t] + [np.interp(t, r[0], r[i]) for i in (1, 2, 3)])
         heave = _late_amplitude(r[0], r[1])
         wave = [_late_amplitude(r[0], r[k]) / heave for k in (4, 5)]
-        print(f"{name}: rest load {body.mass * body.gravity - trim:.0f} N on a {body.mass * body.gravity:.0f} N "
-              f"float; |eta/z| at 1.5 m {wave[0]:.3f}, at 2 m {wave[1]:.3f}")
+        print(f"{name}: rest load {rest:.0f} N on a {weight:.0f} N float; |eta/z| at 1.5 m {wave[0]:.3f}, "
+              f"at 2 m {wave[1]:.3f}")
     return out
 
 
@@ -480,3 +500,33 @@ def test_motion_matches_3d_quarter_domain(axi_and_3d):
     print(f"axisymmetric vs 3D quarter: d1_z = {d1_z:.3f}, d1_v = {d1_v:.3f}, heave amplitude {amp[0]:.0f} vs "
           f"{amp[1]:.0f} mm, mean {za.mean() * 1e3:.1f} vs {zb.mean() * 1e3:.1f} mm")
     assert d1_z >= 0.98 and d1_v >= 0.98
+
+
+QUARTER_REFERENCE = Path(__file__).parent / "data" / "case130_quarter_3d.csv"
+STORED_3D = ("the converged r-z float is close to the 3D quarter at 0.0733 m but not within d1 0.98: at 0.0489 m "
+             "d1_z 0.977, d1_v 0.974, force -2.4 % (at 0.0367 m 0.976, 0.977, -2.9 %); it lags the 3D float by "
+             "about 3 degrees and heaves 2-3 % less from 2.5 s, while whether the 3D run has converged at "
+             "0.0733 m is not known (wectool.sph.axisymmetric)")
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason=STORED_3D)
+def test_converged_run_matches_stored_3d_quarter_domain():
+    """The r-z float at the quick preset's dp (0.05 -> 0.0489 m, where its heave has
+    converged: d1_z 0.996 against 0.0303 m) against the 3D quarter domain stored in
+    QUARTER_REFERENCE (dp 0.0733 m, the finest this machine runs: 250,040 particles, 4 s in
+    about 2 h on both cores; tests/data/make_case130_quarter_reference.py): heave z and v
+    d1 >= 0.98 from 0.5 s, the force within 3 % over the second half. Measured: see
+    STORED_3D; the r-z float at 0.0733 m, the same dp, d1_z 0.964, d1_v 0.960, force -6.2 %."""
+    from wectool.metrics import index_of_agreement
+
+    ref = np.loadtxt(QUARTER_REFERENCE, delimiter=",").T
+    rows, _ = _case130_series(_preset_settings(0.05), ref[0, -1])
+    t = np.arange(0.5, ref[0, -1] - 0.1, 0.01)
+    (za, va, fa), (zb, vb, fb) = ([np.interp(t, r[0], r[i]) for i in (1, 2, 3)] for r in (rows, ref))
+    d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
+    force = [_late_amplitude(t, f) for f in (fa, fb)]
+    print(f"r-z at 0.0489 m vs the stored 3D quarter at 0.0733 m: d1_z = {d1_z:.3f}, d1_v = {d1_v:.3f}, "
+          f"force {force[0]:.0f} vs {force[1]:.0f} N")
+    assert d1_z >= 0.98 and d1_v >= 0.98
+    assert abs(force[0] / force[1] - 1.0) < 0.03

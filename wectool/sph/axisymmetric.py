@@ -267,6 +267,19 @@ quarter at 0.0733 m, its force (1,510-1,519 N) 2.4-3.0 % under the 3D one's (1,5
 r-z float at 0.0733 m is 5.5 % under them. Against the r-z run at 0.0303 m, d1_z over 0.5-4 s
 is 0.881, 0.947, 0.976, 0.996 and 0.996 at dp 0.1467, 0.0978, 0.0733, 0.0489 and 0.0367 m (d1_v
 0.885, 0.947, 0.976, 0.993, 0.995).
+Between them the r-z heave is not monotonic in dp. At dp = 0.88/n, n = 10, 11, 12, 13, 14,
+15, 16 and 18 (0.088-0.0489 m; the same tank and settings), it is 111.6, 107.0, 95.7, 96.9,
+107.1, 105.6, 105.3 and 101.9 mm over 2.3-4 s. The damping in the float's force over 3-6 s is
+1,696, 1,798, 1,999, 1,997, 1,786, 1,851, 1,830 and 1,899 N s/m (1,947 at 0.0367 m), and
+already in the first period the float heaves 64.5 and 65.1 mm at n = 12 and 13, against
+67.6-69.8 mm at n = 11 and 14.
+So the same-dp pair at 0.0733 m met the r-z float at the worst dp of the range. The 3D
+quarter at 0.0733 m is stored (tests/data/case130_quarter_3d.csv: 4.05 s, 6,317 steps, 2 h
+15 min on both cores with 25 min of settling). Against it the r-z float at 0.0489 m has
+d1_z 0.977 and d1_v 0.974 from 0.5 s, the force -2.4 % over the second half (0.0367 m:
+0.976, 0.977, -2.9 %); the r-z float lags by about 3 degrees and heaves 2-3 % less from
+2.5 s. Whether the 3D float has converged at 0.0733 m is not known
+(its 3-6 s window was not run there); that needs the finer 3D run.
 """
 
 from __future__ import annotations
