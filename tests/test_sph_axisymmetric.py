@@ -413,6 +413,11 @@ def _case130_series(settings, duration, radii=(1.5, 2.0)):
     return np.array(rows).T, (weight - trim, weight)
 
 
+def _on_grid(t, rows):
+    """Heave, heave velocity and heave force of :func:`_case130_series` rows interpolated to t."""
+    return [np.interp(t, rows[0], rows[i]) for i in (1, 2, 3)]
+
+
 @pytest.fixture(scope="module")
 def axi_and_3d():
     """Case130 in the same tank (:func:`_case130_series`) at
@@ -430,7 +435,7 @@ def axi_and_3d():
     axi = _preset_settings(dp)
     for name, s in (("axi", axi), ("3d", _quarter_settings(axi))):
         r, (rest, weight) = _case130_series(s, duration)
-        out[name] = tuple([t] + [np.interp(t, r[0], r[i]) for i in (1, 2, 3)])
+        out[name] = (t, *_on_grid(t, r))
         heave = _late_amplitude(r[0], r[1])
         wave = [_late_amplitude(r[0], r[k]) / heave for k in (4, 5)]
         print(f"{name}: rest load {rest:.0f} N on a {weight:.0f} N float; |eta/z| at 1.5 m {wave[0]:.3f}, "
@@ -514,8 +519,8 @@ STORED_3D = ("the converged r-z float is close to the 3D quarter at 0.0733 m but
 def test_converged_run_matches_stored_3d_quarter_domain():
     """The r-z float at the quick preset's dp (0.05 -> 0.0489 m, where its heave has
     converged: d1_z 0.996 against 0.0303 m) against the 3D quarter domain stored in
-    QUARTER_REFERENCE (dp 0.0733 m, the finest this machine runs: 250,040 particles, 4 s in
-    about 2 h on both cores; tests/data/make_case130_quarter_reference.py): heave z and v
+    QUARTER_REFERENCE (dp 0.0733 m, the finest this machine runs: 250,040 particles, 4.05 s in
+    2 h 15 min on both cores; tests/data/make_case130_quarter_reference.py): heave z and v
     d1 >= 0.98 from 0.5 s, the force within 3 % over the second half. Measured: see
     STORED_3D; the r-z float at 0.0733 m, the same dp, d1_z 0.964, d1_v 0.960, force -6.2 %."""
     from wectool.metrics import index_of_agreement
@@ -523,7 +528,7 @@ def test_converged_run_matches_stored_3d_quarter_domain():
     ref = np.loadtxt(QUARTER_REFERENCE, delimiter=",").T
     rows, _ = _case130_series(_preset_settings(0.05), ref[0, -1])
     t = np.arange(0.5, ref[0, -1] - 0.1, 0.01)
-    (za, va, fa), (zb, vb, fb) = ([np.interp(t, r[0], r[i]) for i in (1, 2, 3)] for r in (rows, ref))
+    (za, va, fa), (zb, vb, fb) = _on_grid(t, rows), _on_grid(t, ref)
     d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
     force = [_late_amplitude(t, f) for f in (fa, fb)]
     print(f"r-z at 0.0489 m vs the stored 3D quarter at 0.0733 m: d1_z = {d1_z:.3f}, d1_v = {d1_v:.3f}, "

@@ -1,7 +1,7 @@
 """Writes case130_quarter_3d.csv, the 3D quarter-domain reference of the axisymmetric tests:
 Case130 in their tank (tests/test_sph_axisymmetric.py: _case130_series) at dp 0.88/12 =
 0.0733 m, with the 3D Settings that match the axisymmetric presets (_quarter_settings),
-for 4.05 s. 250,040 particles; about 2 h on 2 cores (25 min of it settling).
+for 4.05 s. 250,040 particles; 2 h 15 min on 2 cores (25 min of it settling).
 
     python tests/data/make_case130_quarter_reference.py [dp] [duration]
 """
