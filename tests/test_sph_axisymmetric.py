@@ -507,7 +507,49 @@ def test_motion_matches_3d_quarter_domain(axi_and_3d):
     assert d1_z >= 0.98 and d1_v >= 0.98
 
 
-QUARTER_REFERENCE = Path(__file__).parent / "data" / "case130_quarter_3d.csv"
+def _quarter_reference(n: int) -> Path:
+    """The stored 3D quarter-domain run of Case130 at dp 0.88/n (n cells per float radius;
+    tests/data/make_case130_quarter_reference.py writes it)."""
+    return Path(__file__).parent / "data" / f"case130_quarter_3d_n{n}.csv"
+
+
+def _against_stored_3d(n_rz: int, n_3d: int):
+    """The r-z float at dp 0.88/n_rz against the stored 3D quarter at 0.88/n_3d, from 0.5 s
+    to the record's end: (d1_z, d1_v, r-z force amplitude, 3D force amplitude [N]), the
+    force over the second half."""
+    from wectool.metrics import index_of_agreement
+
+    ref = np.loadtxt(_quarter_reference(n_3d), delimiter=",").T
+    rows, _ = _case130_series(_preset_settings(0.88 / n_rz), ref[0, -1])
+    t = np.arange(0.5, ref[0, -1] - 0.1, 0.01)
+    (za, va, fa), (zb, vb, fb) = _on_grid(t, rows), _on_grid(t, ref)
+    d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
+    fa, fb = (_late_amplitude(t, f) for f in (fa, fb))
+    print(f"r-z at {0.88 / n_rz:.4f} m vs the stored 3D quarter at {0.88 / n_3d:.4f} m: d1_z = {d1_z:.3f}, "
+          f"d1_v = {d1_v:.3f}, force {fa:.0f} vs {fb:.0f} N")
+    return d1_z, d1_v, fa, fb
+
+
+SAME_DP_3D = {
+    12: "at 0.0733 m, the dip of the r-z heave in dp (wectool.sph.axisymmetric): d1_z 0.964, d1_v 0.960, force -6.2 %",
+    11: "at 0.08 m d1_z 0.971, d1_v 0.973, force +1.4 %: the r-z float heaves 4.6 % more (107.0 vs 102.3 mm "
+        "over 2.3-4 s) and lags by 2.4 degrees",
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [pytest.param(n, marks=pytest.mark.xfail(reason=why)) for n, why in SAME_DP_3D.items()])
+def test_same_dp_run_matches_stored_3d_quarter_domain(n):
+    """The issue's criterion on the stored 3D quarter-domain runs: the r-z float at the same
+    dp (0.88/n) has heave z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the
+    second half. The 3D runs: n = 12, 250,040 particles, 4.05 s in 2 h 15 min on both cores;
+    n = 11, 194,688 particles, 1 h 29 min (both with 1 s of settling; d1_z 0.987 between
+    them, heave 101.2 and 102.3 mm over 2.3-4 s). Measured: see SAME_DP_3D."""
+    d1_z, d1_v, fa, fb = _against_stored_3d(n, n)
+    assert d1_z >= 0.98 and d1_v >= 0.98
+    assert abs(fa / fb - 1.0) < 0.03
+
+
 STORED_3D = ("the converged r-z float is close to the 3D quarter at 0.0733 m but not within d1 0.98: at 0.0489 m "
              "d1_z 0.977, d1_v 0.974, force -2.4 % (at 0.0367 m 0.976, 0.977, -2.9 %); it lags the 3D float by "
              "about 3 degrees and heaves 2-3 % less from 2.5 s, while whether the 3D run has converged at "
@@ -517,21 +559,11 @@ STORED_3D = ("the converged r-z float is close to the 3D quarter at 0.0733 m but
 @pytest.mark.slow
 @pytest.mark.xfail(reason=STORED_3D)
 def test_converged_run_matches_stored_3d_quarter_domain():
-    """The r-z float at the quick preset's dp (0.05 -> 0.0489 m, where its heave has
-    converged: d1_z 0.996 against 0.0303 m) against the 3D quarter domain stored in
-    QUARTER_REFERENCE (dp 0.0733 m, the finest this machine runs: 250,040 particles, 4.05 s in
-    2 h 15 min on both cores; tests/data/make_case130_quarter_reference.py): heave z and v
-    d1 >= 0.98 from 0.5 s, the force within 3 % over the second half. Measured: see
-    STORED_3D; the r-z float at 0.0733 m, the same dp, d1_z 0.964, d1_v 0.960, force -6.2 %."""
-    from wectool.metrics import index_of_agreement
-
-    ref = np.loadtxt(QUARTER_REFERENCE, delimiter=",").T
-    rows, _ = _case130_series(_preset_settings(0.05), ref[0, -1])
-    t = np.arange(0.5, ref[0, -1] - 0.1, 0.01)
-    (za, va, fa), (zb, vb, fb) = _on_grid(t, rows), _on_grid(t, ref)
-    d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
-    force = [_late_amplitude(t, f) for f in (fa, fb)]
-    print(f"r-z at 0.0489 m vs the stored 3D quarter at 0.0733 m: d1_z = {d1_z:.3f}, d1_v = {d1_v:.3f}, "
-          f"force {force[0]:.0f} vs {force[1]:.0f} N")
+    """The r-z float at the quick preset's dp (0.05 -> 0.0489 m = 0.88/18, where its heave
+    has converged: d1_z 0.996 against 0.0303 m) against the 3D quarter domain stored at dp
+    0.0733 m (the finest this machine runs: 250,040 particles, 4.05 s in 2 h 15 min on both
+    cores): heave z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half.
+    Measured: see STORED_3D."""
+    d1_z, d1_v, fa, fb = _against_stored_3d(18, 12)
     assert d1_z >= 0.98 and d1_v >= 0.98
-    assert abs(force[0] / force[1] - 1.0) < 0.03
+    assert abs(fa / fb - 1.0) < 0.03

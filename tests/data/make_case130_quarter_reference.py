@@ -1,9 +1,10 @@
-"""Writes case130_quarter_3d.csv, the 3D quarter-domain reference of the axisymmetric tests:
-Case130 in their tank (tests/test_sph_axisymmetric.py: _case130_series) at dp 0.88/12 =
-0.0733 m, with the 3D Settings that match the axisymmetric presets (_quarter_settings),
-for 4.05 s. 250,040 particles; 2 h 15 min on 2 cores (25 min of it settling).
+"""Writes case130_quarter_3d_n<n>.csv, a 3D quarter-domain reference of the axisymmetric
+tests: Case130 in their tank (tests/test_sph_axisymmetric.py: _case130_series) at dp =
+0.88/n (n cells per float radius), with the 3D Settings that match the axisymmetric
+presets (_quarter_settings), for 4.05 s. n = 12 (0.0733 m): 250,040 particles, 2 h 15 min
+on 2 cores (25 min of it settling); n = 11 (0.08 m): see QUARTER_REFERENCES there.
 
-    python tests/data/make_case130_quarter_reference.py [dp] [duration]
+    python tests/data/make_case130_quarter_reference.py [n] [duration]
 """
 
 import sys
@@ -12,25 +13,26 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from test_sph_axisymmetric import _case130_series, _preset_settings, _quarter_settings  # noqa: E402
+from test_sph_axisymmetric import (  # noqa: E402
+    _case130_series, _preset_settings, _quarter_reference, _quarter_settings)
 
 COLUMNS = "t [s], heave [m], heave velocity [m/s], heave force [N], eta at r = 1.5 m [m], eta at r = 2 m [m]"
 
 
-def write(settings, rows, rest: float, weight: float) -> None:
-    """rows (columns of COLUMNS) of a run with ``settings``; rest, weight: the fluid's load on
-    the float at rest and its weight [N]."""
+def write(n: int, settings, rows, rest: float, weight: float) -> None:
+    """rows (columns of COLUMNS) of a run with ``settings`` at dp 0.88/n; rest, weight: the
+    fluid's load on the float at rest and its weight [N]."""
     header = (f"Case130, 3D quarter domain, dp {settings.dp:.6g} m, h/dp {settings.h / settings.dp:.3g}, "
               f"the axisymmetric presets' shifting and free-slip walls; load at rest {rest:.0f} N on a "
               f"{weight:.0f} N float; tests/data/make_case130_quarter_reference.py\n{COLUMNS}")
-    np.savetxt(Path(__file__).with_name("case130_quarter_3d.csv"), rows.T, fmt="%.7g", delimiter=",", header=header)
+    np.savetxt(_quarter_reference(n), rows.T, fmt="%.7g", delimiter=",", header=header)
 
 
-def main(dp: float = 0.88 / 12, duration: float = 4.05) -> None:
-    settings = _quarter_settings(_preset_settings(dp))
+def main(n: int = 12, duration: float = 4.05) -> None:
+    settings = _quarter_settings(_preset_settings(0.88 / n))
     rows, (rest, weight) = _case130_series(settings, duration)
-    write(settings, rows, rest, weight)
+    write(n, settings, rows, rest, weight)
 
 
 if __name__ == "__main__":
-    main(*(float(a) for a in sys.argv[1:]))
+    main(*(int(a) if i == 0 else float(a) for i, a in enumerate(sys.argv[1:])))

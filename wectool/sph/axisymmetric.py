@@ -273,13 +273,33 @@ Between them the r-z heave is not monotonic in dp. At dp = 0.88/n, n = 10, 11, 1
 1,696, 1,798, 1,999, 1,997, 1,786, 1,851, 1,830 and 1,899 N s/m (1,947 at 0.0367 m), and
 already in the first period the float heaves 64.5 and 65.1 mm at n = 12 and 13, against
 67.6-69.8 mm at n = 11 and 14.
-So the same-dp pair at 0.0733 m met the r-z float at the worst dp of the range. The 3D
-quarter at 0.0733 m is stored (tests/data/case130_quarter_3d.csv: 4.05 s, 6,317 steps, 2 h
-15 min on both cores with 25 min of settling). Against it the r-z float at 0.0489 m has
-d1_z 0.977 and d1_v 0.974 from 0.5 s, the force -2.4 % over the second half (0.0367 m:
-0.976, 0.977, -2.9 %); the r-z float lags by about 3 degrees and heaves 2-3 % less from
-2.5 s. Whether the 3D float has converged at 0.0733 m is not known
-(its 3-6 s window was not run there); that needs the finer 3D run.
+So the same-dp pair at 0.0733 m met the r-z float at the worst dp of the range. Already over
+1-2.67 s (one period of the force, from 1 s) the float heaves 72.9 and 73.1 mm at n = 12 and
+13, 78.7 and 76.7 mm at 11 and 14; over 2.3-4 s it makes at 12 and 13 a larger wave per unit
+heave at r = 1.5 m (|eta/z| 0.386 and 0.389, against 0.365 and 0.354 at 11 and 14),
+so the extra damping is radiated, not dissipated. Ruled out, each at n = 12 over 2.3-4 s
+(95.7 mm): the tank's radius (99 or 100 columns instead of 98: 95.7 mm; n = 14 with 113
+instead of 115: 107.1 mm, unchanged) and the alignment of the hull's lower faces with the
+lattice (bottom radius 0.38 m, the knee at 0.18 m or the draft at 0.55 m: 97.2, 96.8 and
+98.4 mm). A small part of it is the deck: at n = 11-13 the hull's top, 0.2 m above still
+water (2.5-2.95 dp), is within the kernel of the waterline fluid, and the boundary particles
+by that corner take their mDBC ghosts across the deck, into the air. With a 0.4 m freeboard
+the heave is 109.5, 98.7, 100.2, 106.9, 106.4 and 101.9 mm at n = 11, 12, 13, 14, 16 and 18
+(+2.5, +3.0, +3.3, -0.2, +1.1 and 0 mm): the converged float does not feel it, and the dip
+stays (8 %). The 3D quarter is stored at 0.0733 m (tests/data/case130_quarter_3d_n12.csv:
+250,040 particles, 4.05 s, 6,317 steps, 2 h 15 min on both cores with 25 min of settling)
+and at 0.08 m (_n11.csv: 194,688 particles, 1 h 29 min). The two 3D floats agree (d1_z 0.987,
+heave 102.3 and 101.2 mm over 2.3-4 s, phase -79.4 and -80.8 degrees), the 3D damping and
+reactance in the force 1,916 and 1,946, -457 and -414 N s/m (X = omega*M - Im(F/v)). Against
+the 0.08 m run the r-z float at the same dp has d1_z 0.971, d1_v 0.973, the force +1.4 %
+(107.0 mm, 2.4 degrees behind); against the 0.0733 m run the r-z float at 0.0489 m has d1_z
+0.977 and d1_v 0.974 from 0.5 s, the force -2.4 % over the second half (0.0367 m: 0.976,
+0.977, -2.9 %), and lags by 2.7 degrees (4.1 behind the 0.08 m run). Over 2.3-4 s the
+converged r-z float's damping is within 4 % of the 3D ones' (1,989 N s/m) but its reactance
+is not (-292 N s/m): it is as if its stiffness were 2.0-2.6 % lower or its added mass 33-44 kg
+higher, the quasi-static stiffness measured above (r-z 0.937 of rho*g*A_wp against 1.014 in
+3D at 0.0978 m) one candidate. Whether the 3D float has converged below 0.0733 m is not known; that needs
+the finer 3D run.
 """
 
 from __future__ import annotations
