@@ -552,8 +552,8 @@ def test_same_dp_run_matches_stored_3d_quarter_domain(n):
 
 STORED_3D = ("the converged r-z float is close to the 3D quarter at 0.0733 m but not within d1 0.98: at 0.0489 m "
              "d1_z 0.977, d1_v 0.974, force -2.4 % (at 0.0367 m 0.976, 0.977, -2.9 %); it lags the 3D float by "
-             "about 3 degrees and heaves 2-3 % less from 2.5 s, while whether the 3D run has converged at "
-             "0.0733 m is not known (wectool.sph.axisymmetric)")
+             "about 3 degrees and heaves 2-3 % less from 2.5 s; the 3D runs at 0.08 and 0.0733 m agree with "
+             "each other at d1_z 0.987, whether they have converged is not known (wectool.sph.axisymmetric)")
 
 
 @pytest.mark.slow
