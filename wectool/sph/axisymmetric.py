@@ -297,9 +297,16 @@ the 0.08 m run the r-z float at the same dp has d1_z 0.971, d1_v 0.973, the forc
 0.977, -2.9 %), and lags by 2.7 degrees (4.1 behind the 0.08 m run). Over 2.3-4 s the
 converged r-z float's damping is within 4 % of the 3D ones' (1,989 N s/m) but its reactance
 is not (-292 N s/m): it is as if its stiffness were 2.0-2.6 % lower or its added mass 33-44 kg
-higher, the quasi-static stiffness measured above (r-z 0.937 of rho*g*A_wp against 1.014 in
-3D at 0.0978 m) one candidate. Whether the 3D float has converged below 0.0733 m is not known; that needs
-the finer 3D run.
+higher (the 3D ones' -414 and -457 are near the linear model's omega*(M + A) - K/omega =
+-473 N s/m), and its quasi-static stiffness at 0.0489 m is 3.6 % under the hydrostatic one
+(tests/test_sph_axisymmetric.py, test_hydrostatic_stiffness_below_dp). A spring of 3 % of
+rho*g*A_wp (716 N/m) added to the r-z float as an external force (a what-if, not kept) gives
+d1_z 0.986 and d1_v 0.986 against the 0.0733 m run (0.985, 0.988 against the 0.08 m one),
+the fluid force then 3.5 % under, by about the spring's own 72 N at 0.1 m; at the same dp
+d1_z 0.979 (0.08 m, force -0.1 %) and 0.972 (0.0733 m). So the r-z float's hydrostatic
+stiffness short by ~3 % is what is left between the converged r-z and the 3D floats; where
+the r-z fluid force loses it is not found. Whether the 3D float has converged below 0.0733 m
+is not known; that needs the finer 3D run.
 """
 
 from __future__ import annotations
