@@ -305,7 +305,11 @@ d1_z 0.986 and d1_v 0.986 against the 0.0733 m run (0.985, 0.988 against the 0.0
 the fluid force then 3.5 % under, by about the spring's own 72 N at 0.1 m; at the same dp
 d1_z 0.979 (0.08 m, force -0.1 %) and 0.972 (0.0733 m). So the r-z float's hydrostatic
 stiffness short by ~3 % is what is left between the converged r-z and the 3D floats; where
-the r-z fluid force loses it is not found. Whether the 3D float has converged below 0.0733 m
+the r-z fluid force loses it is not found. It is not the hull's shape, the shifting, dp or the
+tank: in that test (the float pushed down dp/2 over 4 s, dp 0.88/n, a 3.6 m tank) the force
+rises by 0.969, 0.962 and 0.972 of the hydrostatic rise at n = 12, 18 and 24, 0.964 without
+shifting (n = 18), 0.966 for a WaveBot whose wall goes down to 0.33 m, 0.972 for a plain
+cylinder of radius 0.88 m and draft 0.53 m, and 0.956 in a 7.2 m tank. Whether the 3D float has converged below 0.0733 m
 is not known; that needs the finer 3D run.
 """
 
