@@ -309,7 +309,12 @@ the r-z fluid force loses it is not found. It is not the hull's shape, the shift
 tank: in that test (the float pushed down dp/2 over 4 s, dp 0.88/n, a 3.6 m tank) the force
 rises by 0.969, 0.962 and 0.972 of the hydrostatic rise at n = 12, 18 and 24, 0.964 without
 shifting (n = 18), 0.966 for a WaveBot whose wall goes down to 0.33 m, 0.972 for a plain
-cylinder of radius 0.88 m and draft 0.53 m, and 0.956 in a 7.2 m tank. Whether the 3D float has converged below 0.0733 m
+cylinder of radius 0.88 m and draft 0.53 m, and 0.956 in a 7.2 m tank; pushed down dp/4, dp and
+2 dp at n = 18, 0.943, 0.973 and 0.958. It is not the pair sums' integration of a pressure:
+the float fixed in the water settled 0.5 s (n = 18), a uniform 100 or 500 Pa added to every
+fluid ring's pressure (its density through the Tait equation; the mDBC walls follow) raises
+the float's force by 1.023 of Delta p*pi*R^2. So the fluid's pressure at the hull rises ~6 %
+less than the hydrostatic increment when the float is pushed down. Whether the 3D float has converged below 0.0733 m
 is not known; that needs the finer 3D run.
 """
 
