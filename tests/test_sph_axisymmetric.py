@@ -420,13 +420,13 @@ def _on_grid(t, rows):
 
 @pytest.fixture(scope="module")
 def axi_and_3d():
-    """Case130 in the same tank (:func:`_case130_series`) at
-    the same dp (0.15 m, what a quarter domain costs here, rounded to the waterline as the
-    r-z runs round it: 0.88/6 = 0.1467 m; the 3D lattice's points inside the hull then
-    cover a disc of radius 0.876 m, at 0.15 m one of 0.896 m) and the same h (h/dp = 2.12,
-    the axisymmetric presets' coefh 1.5; coefh = 1.5*sqrt(2/3) in 3D), axisymmetric and 3D
-    quarter domain, both with the presets' particle shifting and free-slip walls: {name: (t, z, v, F)} on one
-    grid from 0.5 s. Printed beside: each float's load at rest (before the trim) and the
+    """Case130 in the same tank (:func:`_case130_series`) at the same dp (0.15 m, what a
+    quarter domain costs here, rounded to the waterline as the r-z runs round it: 0.88/6 =
+    0.1467 m; the 3D lattice's points inside the hull then cover a disc of radius 0.876 m,
+    at 0.15 m one of 0.896 m) and the same h (h/dp = 2.12, the axisymmetric presets' coefh
+    1.5; coefh = 1.5*sqrt(2/3) in 3D), axisymmetric and 3D quarter domain, both with the
+    presets' particle shifting and free-slip walls: {name: (t, z, v, F)} on one grid from
+    0.5 s. Printed beside: each float's load at rest (before the trim) and the
     radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half
     (see QUARTER_AT_6_DP)."""
     dp, duration = 0.15, 6.0
@@ -513,10 +513,29 @@ def _quarter_reference(n: int) -> Path:
     return Path(__file__).parent / "data" / f"case130_quarter_3d_n{n}.csv"
 
 
-def _against_stored_3d(n_rz: int, n_3d: int):
-    """The r-z float at dp 0.88/n_rz against the stored 3D quarter at 0.88/n_3d, from 0.5 s
-    to the record's end: (d1_z, d1_v, r-z force amplitude, 3D force amplitude [N]), the
-    force over the second half."""
+STORED_3D = {
+    (12, 12): "the same dp, 0.0733 m, the dip of the r-z heave in dp (wectool.sph.axisymmetric): d1_z 0.964, d1_v "
+              "0.960, force -6.2 %",
+    (11, 11): "the same dp, 0.08 m: d1_z 0.971, d1_v 0.973, force +1.4 %; the r-z float heaves 4.6 % more (107.0 vs "
+              "102.3 mm over 2.3-4 s) and lags by 2.4 degrees",
+    (18, 12): "the converged r-z float (0.0489 m) against the 3D quarter at 0.0733 m: d1_z 0.977, d1_v 0.974, force "
+              "-2.4 % (at 0.0367 m 0.976, 0.977, -2.9 %); it lags the 3D float by about 3 degrees and heaves 2-3 % "
+              "less from 2.5 s; the 3D runs at 0.08 and 0.0733 m agree with each other at d1_z 0.987, whether they "
+              "have converged is not known (wectool.sph.axisymmetric)",
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n_rz, n_3d", [pytest.param(*pair, marks=pytest.mark.xfail(reason=why))
+                                        for pair, why in STORED_3D.items()])
+def test_run_matches_stored_3d_quarter_domain(n_rz, n_3d):
+    """The r-z float at dp 0.88/n_rz against the 3D quarter domain stored at 0.88/n_3d: heave
+    z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half. The issue asks
+    for it at the same dp; (18, 12) is the r-z float at the quick preset's dp, where its
+    heave has converged (d1_z 0.996 against 0.0303 m), against the finest 3D run this
+    machine makes. The 3D runs: n = 12, 250,040 particles, 4.05 s in 2 h 15 min on both
+    cores; n = 11, 194,688 particles, 1 h 29 min (both with 1 s of settling; d1_z 0.987
+    between them, heave 101.2 and 102.3 mm over 2.3-4 s). Measured: see STORED_3D."""
     from wectool.metrics import index_of_agreement
 
     ref = np.loadtxt(_quarter_reference(n_3d), delimiter=",").T
@@ -527,43 +546,5 @@ def _against_stored_3d(n_rz: int, n_3d: int):
     fa, fb = (_late_amplitude(t, f) for f in (fa, fb))
     print(f"r-z at {0.88 / n_rz:.4f} m vs the stored 3D quarter at {0.88 / n_3d:.4f} m: d1_z = {d1_z:.3f}, "
           f"d1_v = {d1_v:.3f}, force {fa:.0f} vs {fb:.0f} N")
-    return d1_z, d1_v, fa, fb
-
-
-SAME_DP_3D = {
-    12: "at 0.0733 m, the dip of the r-z heave in dp (wectool.sph.axisymmetric): d1_z 0.964, d1_v 0.960, force -6.2 %",
-    11: "at 0.08 m d1_z 0.971, d1_v 0.973, force +1.4 %: the r-z float heaves 4.6 % more (107.0 vs 102.3 mm "
-        "over 2.3-4 s) and lags by 2.4 degrees",
-}
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("n", [pytest.param(n, marks=pytest.mark.xfail(reason=why)) for n, why in SAME_DP_3D.items()])
-def test_same_dp_run_matches_stored_3d_quarter_domain(n):
-    """The issue's criterion on the stored 3D quarter-domain runs: the r-z float at the same
-    dp (0.88/n) has heave z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the
-    second half. The 3D runs: n = 12, 250,040 particles, 4.05 s in 2 h 15 min on both cores;
-    n = 11, 194,688 particles, 1 h 29 min (both with 1 s of settling; d1_z 0.987 between
-    them, heave 101.2 and 102.3 mm over 2.3-4 s). Measured: see SAME_DP_3D."""
-    d1_z, d1_v, fa, fb = _against_stored_3d(n, n)
-    assert d1_z >= 0.98 and d1_v >= 0.98
-    assert abs(fa / fb - 1.0) < 0.03
-
-
-STORED_3D = ("the converged r-z float is close to the 3D quarter at 0.0733 m but not within d1 0.98: at 0.0489 m "
-             "d1_z 0.977, d1_v 0.974, force -2.4 % (at 0.0367 m 0.976, 0.977, -2.9 %); it lags the 3D float by "
-             "about 3 degrees and heaves 2-3 % less from 2.5 s; the 3D runs at 0.08 and 0.0733 m agree with "
-             "each other at d1_z 0.987, whether they have converged is not known (wectool.sph.axisymmetric)")
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(reason=STORED_3D)
-def test_converged_run_matches_stored_3d_quarter_domain():
-    """The r-z float at the quick preset's dp (0.05 -> 0.0489 m = 0.88/18, where its heave
-    has converged: d1_z 0.996 against 0.0303 m) against the 3D quarter domain stored at dp
-    0.0733 m (the finest this machine runs: 250,040 particles, 4.05 s in 2 h 15 min on both
-    cores): heave z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half.
-    Measured: see STORED_3D."""
-    d1_z, d1_v, fa, fb = _against_stored_3d(18, 12)
     assert d1_z >= 0.98 and d1_v >= 0.98
     assert abs(fa / fb - 1.0) < 0.03
