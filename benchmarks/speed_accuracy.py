@@ -52,7 +52,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
 import math
 import re
 from pathlib import Path
@@ -63,12 +62,12 @@ from wectool.cache import cached_bem, cached_sph
 from wectool.correction import ViscousCorrection, correction_from_runs
 from wectool.model import FrequencyModel
 from wectool.plots import speed_accuracy
+from wectool.validation import references
 from wectool.scene import load_scene, scene_from_dict
 from wectool.speedaccuracy import Row, bem_rows, fast_rows, heave_errors, scene_frequency
 from wectool.sph.wec import options, read_series
 
 ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT.parent / "shared" / "reference" / "wavebot_paper.json"
 SCENES = {"Case130": ROOT / "examples" / "case130_radiation.toml", "Case149": ROOT / "examples" / "case149_closed_loop.toml"}
 PANELS = {"quick": (0.15, 0.1), "full": (0.15, 0.1, 0.06)}  # [m]
 
@@ -108,7 +107,7 @@ def scene_rows(scene, runs, correction, hydro, panels):
         t0 = comparison_start(ref)
         ref_text = f"finest SPH run here, dp = {dp_ref:g} m"
     else:
-        paper = json.loads(PAPER.read_text())["dynamic_case149_mask3"]
+        paper = references.wavebot_study()["dynamic_case149_mask3"]
         dp_ref, t0 = None, 0.0
         t = np.linspace(0, 20 / f, 2001)
         ref = {"time": t, "heave": paper["heave_amplitude_m"] * np.cos(2 * np.pi * f * t)}

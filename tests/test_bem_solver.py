@@ -2,7 +2,6 @@
 relations of linear wave theory (never against itself only)."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,9 +11,9 @@ from wectool.bem import heave_resonance, solve
 from wectool.bem.mesh import panel_mesh
 from wectool.bem.solver import Problem
 from wectool.errors import SceneError
+from wectool.validation import references
 from wectool.waves import group_velocity, wavenumber
 
-REF = Path(__file__).resolve().parents[2] / "shared" / "reference" / "hulme1982_hemisphere_heave.csv"
 RHO, G = 1000.0, 9.81
 
 
@@ -29,7 +28,7 @@ def hemisphere(a=1.0):
 def test_hemisphere_heave_against_hulme_1982():
     """Hulme (1982), J. Fluid Mech. 121: A and B of a floating hemisphere, K a = 0.1 ... 3,
     within 2 % (moderate mesh: 0.05 a panels, 54 per meridian strip x 128 sectors, lid on)."""
-    ref = np.loadtxt(REF, delimiter=",", skiprows=3)
+    ref = references.hulme_1982_hemisphere()
     ref = ref[(ref[:, 0] >= 0.1) & (ref[:, 0] <= 3.0)]
     om = np.sqrt(ref[:, 0] * G)
     hd = solve(hemisphere(), om, panel_size=0.05, headings=())

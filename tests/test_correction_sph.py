@@ -4,7 +4,6 @@ runs and the 3D Case149 wave-tank run at the quick preset, ~1 h on the 2-core ma
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -18,12 +17,12 @@ from wectool.model import FrequencyModel, scene_hydro
 from wectool.scene import load_scene, scene_from_dict
 from wectool.sph.wec import read_series
 from wectool.timedomain import Cummins
+from wectool.validation import references
 
 pytestmark = pytest.mark.slow
 
 DP, DURATION = 0.05, 10.0
 ROOT = Path(__file__).resolve().parents[1]
-PAPER = ROOT.parent / "shared" / "reference" / "wavebot_paper.json"
 
 
 def _scene(amplitude):
@@ -106,7 +105,7 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     rec = {k: np.interp(t, sph["time"], sph[k]) for k in ("heave", "heave_velocity", "pto_force")}
     offset = rec["heave"].mean()  # the float is ballasted to its design draft (sph.trim)
     z_amp, f_amp = (abs(harmonic_fit(t, rec[k], f)) for k in ("heave", "pto_force"))
-    paper = json.loads(PAPER.read_text())["dynamic_case149_mask3"]
+    paper = references.wavebot_study()["dynamic_case149_mask3"]
     d1 = {}
     for name, c in (("linear", None), ("corrected", corr)):
         ts = Cummins(scene.device, hydro, pto=scene.pto, correction=c, omega_ref=2 * math.pi * f).run(

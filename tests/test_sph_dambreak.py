@@ -1,20 +1,18 @@
 """2D dam break (Koshizuka & Oka 1996): surge front against the experiment, no time shift."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from wectool import sph
 from wectool.metrics import index_of_agreement
+from wectool.validation import references
 
 from sph_cases import dambreak_case
 
-REF = Path(__file__).resolve().parents[2] / "shared" / "reference" / "dambreak_koshizuka_oka_1996.csv"
-
 
 def experiment():
-    data = np.loadtxt(REF, delimiter=",", comments="#", skiprows=4)
+    data = references.koshizuka_oka_1996_dambreak()
     return data[data[:, 1] < 3.95]  # the front must still be inside the 4 m tank
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -12,10 +11,10 @@ import pytest
 
 import wectool
 from wectool.scene import scene_from_dict
+from wectool.validation import references
 from wectool.sph.wec import AXISYMMETRIC_PRESETS, PRESETS, options, read_series, run_scene
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "wavebot_paper.json"
 
 
 def _scene(sph=None, **run):
@@ -108,7 +107,7 @@ def test_case130_quick_against_linear_model(tmp_path):
     h5, _ = run_scene(scene, tmp_path, progress=False)
     s = read_series(h5)
     attrs = s["attrs"]
-    paper = json.loads(REFERENCE.read_text())["radiation_monochromatic_case130_mask3"]["runs"][0]
+    paper = references.wavebot_study()["radiation_monochromatic_case130_mask3"]["runs"][0]
     print(f"quick: d1_z = {attrs['d1_z']:.3f}, d1_v = {attrs['d1_v']:.3f}, wall {attrs['wall_s']:.0f} s, "
           f"{attrs['particle_steps_per_s']:.3g} particle-steps/s; paper dp = 3 cm: "
           f"{paper['particles'] * paper['steps'] / (paper['runtime_h'] * 3600):.3g} particle-steps/s")
@@ -127,7 +126,7 @@ def test_case004_quick_force_against_bem_excitation(tmp_path):
     scene = wectool.load_scene(EXAMPLES / "case004_fixed.toml")
     h5, _ = run_scene(scene, tmp_path, progress=False)
     attrs = read_series(h5)["attrs"]
-    paper = json.loads(REFERENCE.read_text())["static_case004_mask1"]["runs"][0]
+    paper = references.wavebot_study()["static_case004_mask1"]["runs"][0]
     print(f"quick: force amplitude SPH {attrs['amplitude_force_sph']:.0f} N, BEM {attrs['amplitude_force_fast']:.0f} N, "
           f"d1 = {attrs['d1_force']:.3f}, wall {attrs['wall_s']:.0f} s, {attrs['particles']} particles, "
           f"{attrs['steps']} steps; paper dp = 3 cm: {paper['particles']:.3g} particles, {paper['steps']:.3g} steps, "
