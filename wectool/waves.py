@@ -23,13 +23,11 @@ def wavenumber(omega, depth=math.inf, g: float = GRAVITY):
     Works on arrays. Newton's method on x = k*h from the Guo (2002) explicit estimate
     converges in 2-4 iterations everywhere (deep, intermediate and shallow water).
     """
-    omega = np.asarray(omega, dtype=float)
-    if np.any(omega < 0):
-        raise SceneError("omega", "frequencies must be >= 0")
+    omega = _finite_array("omega", omega, "rad/s")
+    depth = _check_depth(depth)
+    g = check_range("g", g, 0.0, low_open=True)
     if not math.isfinite(depth):
         return omega**2 / g
-    if depth <= 0:
-        raise SceneError("depth", f"{depth:g} m; water depth must be > 0 (or inf)")
     y = omega**2 * depth / g  # = x*tanh(x)
     with np.errstate(divide="ignore", invalid="ignore"):
         x = np.where(y > 0, y / (1.0 - np.exp(-(y**1.25))) ** 0.4, 0.0)
@@ -44,14 +42,35 @@ def wavenumber(omega, depth=math.inf, g: float = GRAVITY):
     return x / depth
 
 
+def _finite_array(field: str, values, unit: str, positive: bool = False) -> np.ndarray:
+    """values as a float array, every entry finite and >= 0 (> 0 with ``positive``), else SceneError."""
+    a = np.asarray(values, dtype=float)
+    bad = ~np.isfinite(a) | ((a <= 0) if positive else (a < 0))
+    if np.any(bad):
+        allowed = "> 0" if positive else ">= 0"
+        raise SceneError(field, f"{float(a[bad].ravel()[0])!r} {unit}; every value must be a finite number {allowed}")
+    return a
+
+
+def _check_depth(depth) -> float:
+    """Water depth [m] as a float: > 0, inf for deep water; NaN or <= 0 raises SceneError."""
+    if isinstance(depth, bool) or not isinstance(depth, (int, float, np.integer, np.floating)):
+        raise SceneError("depth", f"expected a number, got {depth!r}")
+    d = float(depth)
+    if not d > 0:  # also catches NaN
+        raise SceneError("depth", f"{d:g} m; water depth must be > 0 (or inf for deep water)")
+    return d
+
+
 def wavelength(period, depth=math.inf, g: float = GRAVITY):
     """Wave length [m] for a period [s]."""
-    return 2 * np.pi / wavenumber(2 * np.pi / np.asarray(period, dtype=float), depth, g)
+    period = _finite_array("period", period, "s", positive=True)
+    return 2 * np.pi / wavenumber(2 * np.pi / period, depth, g)
 
 
 def group_velocity(omega, depth=math.inf, g: float = GRAVITY):
-    """Group velocity Cg = d(omega)/dk [m/s]."""
-    omega = np.asarray(omega, dtype=float)
+    """Group velocity Cg = d(omega)/dk [m/s] for omega > 0 (deep water: g/(2 omega))."""
+    omega = _finite_array("omega", omega, "rad/s", positive=True)
     k = wavenumber(omega, depth, g)
     if not math.isfinite(depth):
         return 0.5 * omega / k
@@ -73,6 +92,9 @@ class RegularWave:
     def __post_init__(self):
         check_range("waves.height", self.height, 0.0)
         check_range("waves.period", self.period, 0.0, low_open=True)
+        check_range("waves.phase", self.phase)
+        _check_depth(self.depth)
+        check_range("g", self.g, 0.0, low_open=True)
         if self.height > 0 and self.steepness > 1.0 / 7.0:
             raise SceneError(
                 "waves.height",
@@ -142,7 +164,7 @@ def jonswap(omega, hs: float, tp: float, gamma: float = 3.3):
     check_range("waves.tp", tp, 0.0, low_open=True)
     check_range("waves.gamma", gamma, 1.0, 10.0)
     wp = 2 * math.pi / tp
-    return hs**2 / 16.0 * _jonswap_shape(np.asarray(omega, float), wp, gamma) / _jonswap_m0(wp, gamma)
+    return hs**2 / 16.0 * _jonswap_shape(_finite_array("omega", omega, "rad/s"), wp, gamma) / _jonswap_m0(wp, gamma)
 
 
 def _jonswap_shape(omega, wp, gamma):
@@ -185,8 +207,14 @@ class IrregularWave:
     g: float = GRAVITY
 
     def __post_init__(self):
+        check_range("waves.hs", self.hs, 0.0)
+        check_range("waves.tp", self.tp, 0.0, low_open=True)
+        check_range("waves.gamma", self.gamma, 1.0, 10.0)
         check_range("waves.duration", self.duration, 0.0, low_open=True)
+        check_range("waves.omega_max", self.omega_max, 0.0, low_open=True)
         check_range("waves.seed", self.seed, 0)
+        _check_depth(self.depth)
+        check_range("g", self.g, 0.0, low_open=True)
 
     @property
     def omega(self) -> np.ndarray:
