@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 import wectool
+from wectool import bem
 from wectool.hydro import HydroData
 from wectool.waves import group_velocity, wavenumber
 
@@ -69,12 +70,12 @@ def analytic_wavebot_hydro(wavebot_device):
 
 @pytest.fixture(scope="session")
 def wavebot_hydro(wavebot_device):
-    bem = pytest.importorskip("wectool.bem", reason="the BEM solver is not available")
     hydro = bem.solve(wavebot_device, 2 * np.pi * np.linspace(0.1, 1.6, 31), depth=math.inf, panel_size=0.08)
-    # guard against a broken BEM (its own tests own that): B >= 0 and Haskind's relation
+    # a broken BEM fails every test built on it: B >= 0 and Haskind's relation B = k|X|^2/(4 rho g Cg)
     _, b, x, _ = hydro.heave()
     w = hydro.omega
     haskind = wavenumber(w) * np.abs(x) ** 2 / (4 * hydro.rho * hydro.g * group_velocity(w))
-    if np.min(b) < -0.01 * np.max(b) or np.max(np.abs(haskind - b)) > 0.05 * np.max(b):
-        pytest.skip("the BEM's WaveBot result fails B >= 0 / Haskind (B = k|X|^2/(4 rho g Cg)) checks")
+    assert np.min(b) >= -0.01 * np.max(b), f"the BEM's WaveBot damping is negative: min B = {np.min(b):.4g} N s/m"
+    worst = np.max(np.abs(haskind - b)) / np.max(b)
+    assert worst <= 0.05, f"the BEM's WaveBot B departs from Haskind's k|X|^2/(4 rho g Cg) by {worst:.1%} of max B"
     return hydro

@@ -10,6 +10,7 @@ from conftest import A_INF, analytic_k
 from wectool.control import MultisineForce, PIController
 from wectool.errors import SceneError
 from wectool.model import Correction, FrequencyModel
+from wectool.validation import references
 from wectool.waves import IrregularWave, group_velocity, wavenumber
 
 CASE149 = PIController(3527.0, -1754.0)
@@ -53,7 +54,21 @@ def test_energy_balance_with_pi_pto(model):
     p_rad = 0.5 * model.coeffs.damping(res.omega) * abs(res.v) ** 2
     assert res.power == pytest.approx(p_in - p_rad, rel=1e-10)
     assert res.power == pytest.approx(-0.5 * CASE149.b_pto * abs(res.v) ** 2, rel=1e-12)
-    assert abs(res.f_pto) == pytest.approx(abs(res.z) * abs(CASE149.k_pto + 1j * res.omega * CASE149.b_pto), rel=1e-12)
+
+
+def test_pi_response_solves_the_equation_of_motion(model, wavebot_device):
+    # (-w^2 (M + A) + i w B + K) z = F_exc + k z + b i w z with the exact A, B of K(s) and the
+    # exact Haskind excitation (the model interpolates them from the data nodes)
+    w = np.array([2 * np.pi / 1.58, 2 * np.pi * 0.45, 2 * np.pi * 1.3])
+    res = model.response_to_wave(0.11, 2 * np.pi / w, pto=CASE149)
+    k = analytic_k(w)
+    a, b = A_INF + k.imag / w, k.real
+    kw = wavenumber(w)
+    f_exc = 0.055 * np.sqrt(4 * 1000.0 * 9.81 * group_velocity(w) * b / kw) * np.exp(-0.2j * kw)
+    lhs = (-w**2 * (wavebot_device.mass + a) + 1j * w * b + model.stiffness) * res.z
+    rhs = f_exc + (CASE149.k_pto + 1j * w * CASE149.b_pto) * res.z
+    assert np.max(np.abs(lhs - rhs) / np.abs(f_exc)) < 1e-3
+    assert np.allclose(res.f_pto, CASE149.k_pto * res.z + CASE149.b_pto * res.v, rtol=1e-12)
 
 
 def test_conjugate_optimum_reaches_falnes_bound(model, analytic_wavebot_hydro):
@@ -84,25 +99,27 @@ def test_drag_describing_function_fixed_point_and_optimum(wavebot_device, analyt
 
 
 def test_case149_published_amplitudes(wavebot_device, wavebot_hydro):
-    """Case149: H = 0.11 m, T = 1.58 s, k = 3527 N/m, b = -1754 N s/m (F = k z + b v).
-
-    Published (experiment/SPH): heave amplitude about 0.02 m, actuator force about 160 N.
-    The linear model on the project's BEM (deep water) gives |z| = 0.0270 m and
-    |F_pto| = 211 N: 35 % and 32 % above the published figures; the model has no viscous
-    loss, so it overestimates the motion (2 m depth instead of deep water adds about 1 %:
-    0.0274 m, 214 N). The ratio |F|/|z| = |k + i w b| = 7.82 kN/m is fixed by the gains.
-    (On the analytic test hydro, whose B peaks at 500 instead of 1600 N s/m: 0.0234 m, 183 N.)
-    """
+    """Case149 (F = k z + b v on the float): the linear model on the project's BEM agrees with
+    the single-DOF equation of motion solved directly from the BEM's nodes, and lies 20-50 %
+    above the published amplitudes (no viscous loss in the model); the resonance sits at the
+    study's reading."""
+    case = references.wavebot_study()["dynamic_case149_mask3"]
+    h, t = case["wave_height_m"], case["wave_period_s"]
+    pto = PIController(case["kPTO_N_per_m"], case["bPTO_Ns_per_m"])
     model = FrequencyModel(wavebot_device, wavebot_hydro)
-    res = model.response_to_wave(0.11, 1.58, pto=CASE149)
+    res = model.response_to_wave(h, t, pto=pto)
     assert res.stable
+    w = 2 * np.pi / t
+    a, b, x, k_hs = wavebot_hydro.heave()
+    a, b = np.interp(w, wavebot_hydro.omega, a), np.interp(w, wavebot_hydro.omega, b)
+    x = np.interp(w, wavebot_hydro.omega, x.real) + 1j * np.interp(w, wavebot_hydro.omega, x.imag)
+    z_direct = 0.5 * h * x / (k_hs - pto.k_pto - w**2 * (wavebot_device.mass + a) + 1j * w * (b - pto.b_pto))
+    assert abs(res.z - z_direct) < 0.02 * abs(z_direct)  # cubic spline vs linear interpolation
     z, f = abs(res.z), abs(res.f_pto)
-    assert z == pytest.approx(0.0270, abs=5e-4)
-    assert f == pytest.approx(211.0, abs=4.0)
-    assert 1.2 < z / 0.02 < 1.5 and 1.2 < f / 160.0 < 1.5
-    assert f / z == pytest.approx(abs(3527.0 + 1j * 2 * np.pi / 1.58 * -1754.0), rel=1e-9)
-    # the study's resonance (all methods) is about 0.65 Hz
-    assert model.resonance() / (2 * np.pi) == pytest.approx(0.65, abs=0.03)
+    assert 1.2 < z / case["heave_amplitude_m"] < 1.5
+    assert 1.2 < f / case["actuator_force_amplitude_N"] < 1.5
+    resonance = references.wavebot_study()["radiation_multisine_case063_mask2b"]["resonance_hz_all_methods"]
+    assert model.resonance() / (2 * np.pi) == pytest.approx(resonance, abs=0.03)
 
 
 def test_unstable_gains_reported_not_computed(model):
@@ -133,9 +150,13 @@ def test_sea_state_power_and_matrix(model):
     assert res.power == pytest.approx(p_spec, rel=0.03)
     pm = model.power_matrix([0.1, 0.2], [1.4, 1.8], pto=CASE149)
     assert np.allclose(pm.power[1], 4 * pm.power[0], rtol=1e-9)  # linear model: P ~ Hs^2
-    best = model.power_matrix([0.1, 0.2], [1.6], optimise=True)
-    assert best.power[1, 0] == pytest.approx(4 * best.power[0, 0], rel=1e-9)
-    assert best.power[1, 0] >= p_spec
     k, b, p = model.optimal_gains_sea(0.2, 1.6)
     assert p >= p_spec and p >= model.sea_power(*model.optimal_gains(1.0, 1.6)[:2], 0.2, 1.6)
     assert model.is_stable(PIController(k, b))
+    # a PI law cannot beat complex-conjugate control of every component: sum |F_i|^2/(8 B_i)
+    w, w2f = model.spectral_excitation(0.2, 1.6)
+    assert p < np.sum(w2f / (4 * analytic_k(w).real))
+    # the optimised matrix at Hs = 0.2 m (scaled from the 0.1 m row) equals the direct optimum
+    best = model.power_matrix([0.1, 0.2], [1.6], optimise=True)
+    assert best.power[1, 0] == pytest.approx(p, rel=1e-4)
+    assert (best.k_pto[1, 0], best.b_pto[1, 0]) == pytest.approx((k, b), rel=1e-2)
