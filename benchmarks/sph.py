@@ -6,66 +6,29 @@ column 0.4 x 0.67 x 0.3 m in the corner at the origin, obstacle 0.12 x 0.12 x 0.
 its corner at x = 0.9, y = 0.24. 2D: column 1 m x 2 m in a 4 m tank. dp is chosen for a
 target particle count (fluid + boundary). Throughput = particles x force evaluations / s
 (symplectic: 2 per step, Verlet: 1), numba compilation and setup excluded (timed from the
-second step on). Peak memory per particle = peak of the Python/numpy heap (tracemalloc)
-while the case is built and run, divided by the particles. The machine may be shared:
-``Mpe/s`` is wall-clock throughput, ``cpu Mpe/s`` is particle-evaluations per
-(process CPU seconds / threads), what the run would reach with the cores to itself;
-the load average is printed so the two can be judged; ``--threads 1`` gives the cost per
-evaluation of one core, the fair comparison on a busy machine.
+second step on). ``Mpe/s`` is wall-clock throughput; ``cpu Mpe/s`` is particle-evaluations
+per (process CPU seconds / threads), what the run reaches with its cores to itself; the
+1-minute load average is printed beside each case so the two can be judged; ``--threads 1``
+gives the cost per evaluation of one core.
 
     python benchmarks/sph.py            # 100k, 300k, 1M; DBC and mDBC; h/dp = 1.73 and WEC
     python benchmarks/sph.py --quick    # under a minute
     python benchmarks/sph.py --quick --threads 1
 
-Measured (3D dam break, h/dp = 1.73, symplectic, 297,541 particles of which 42 % fluid;
-2-core Xeon at 2.6 GHz shared with other jobs; "old" is the gather kernel that evaluated
-each pair from both sides, with mDBC in both symplectic stages; CPU-normalised =
-particle-evaluations per process CPU second per thread):
+Last lines, ``name: value unit``:
 
-    kernel                      1 thread, CPU-norm.   2 threads, wall      2 threads, wall
-                                (load 5-6)            (load 1.9-2.4)       (load 6)
-    old, DBC                    0.67 M/s              0.68 M/s             0.33 M/s (last session)
-    old, mDBC                   0.59 M/s (1.15x)      0.56 M/s
-    pair-symmetric, DBC         1.06 M/s              0.88 M/s             0.57 M/s
-    pair-symmetric, mDBC        0.95 M/s (1.12x)      0.77 M/s             0.45 M/s
-
-Two threads give less than twice one thread's rate on this shared machine: with another
-job on one core, the static partition of prange makes the faster thread wait (at load 3,
-100k particles: 1.17 M/s wall with one thread, 0.94 M/s with two). mDBC/DBC cost is
-1.23x at 100k particles, 1.12x at 300k (its pairs, done once per step, are 0.56x the
-interaction pairs at 100k, 0.36x at 300k).
-
-What limits the speed. A fluid particle has ~164 fluid neighbours within 2h (4/3 pi
-(2h/dp)^3 = 174 for a full sphere). The pair-symmetric loop evaluates each fluid-fluid pair
-once (~82 per particle) plus its boundary pairs: ~90 pair evaluations per fluid particle,
-11.3 M per evaluation at 300k. It visits ``sph_3d_candidates_per_neighbour`` = 2.52
-candidates per neighbour found (cells of size h, x-strips trimmed to the sphere's chord at
-the strip's nearest y-z distance; an untrimmed 5^3-cell block would be 3.7), so ~230
-candidates per fluid particle, ~60 % of them rejected on a data-dependent branch. At
-22.5 ns (58 cycles) per evaluated pair (255 ms per evaluation, one thread), the candidate
-tests (a mispredicted branch costs ~15 cycles) and the dependency chain of each pair (sqrt,
-kernel, two divisions) dominate. The divisions' throughput does not (replacing mDBC's
-per-pair 1/rho_j by a multiplication saved nothing: 30.9 vs 30.8 ms at 100k), nor does
-memory traffic: a 300k evaluation reads the view arrays (8 doubles per entry, 19 MB) and
-writes the per-thread accumulators (64 B per particle per thread, 38 MB at 2 threads)
-essentially once, since consecutive targets share their strips (cell-sorted order), i.e.
-~0.2 GB/s against the ~10 GB/s a core streams. Estimated limit of this scalar code: ~20
-cycles per pair (sqrt and division latencies overlapped, no branch misses) -> 11.3 M pairs
-in 87 ms, 3.4 M particle-evaluations/s per core, ~6.8 M/s on 2 cores; we are at 0.31x of
-it. Two threads: 1.79 M/s CPU-normalised DBC (1.69x one thread; static partition of the
-fluid over the threads, and particles near walls do more work). Going further needs SIMD
-over candidates (branch-free masks cost more here: mDBC 31 -> 53 ms, 60 % of the lanes
-wasted) or a tighter candidate set (finer cells cost more strip set-ups than they save:
-cell_reach = 3, 1.9 candidates per neighbour, ran 1.25x slower). mDBC adds one corrected
-interpolation per active boundary particle (32k at 300k particles, ~127 fluid neighbours
-each, 4.1 M pairs), done in the symplectic predictor only (as DualSPHysics' default).
-
-Since then the kernels walk Verlet pair lists (wectool.sph.pairlist: radius 2h + skin,
-skin 0.05*2h, ~1.2 candidates per pair instead of the strips' 2.52; built from the strips
-again when a particle has moved skin/2, every ~37 steps in Case004's waves, sooner in a
-dam break). ``--quick --threads 1`` before/after (load 1.2-1.3): 3D DBC 100k 1.49 -> 2.43
-M/s, mDBC 1.20 -> 1.87 M/s, 2D 19k 3.03 -> 5.20 M/s. ``sph_3d_candidates_per_neighbour``
-is that of the strips, which now only build the lists.
+- ``sph_3d_dambreak_{dbc,mdbc}_<N>k``: wall-clock throughput of the 3D dam break at h/dp 1.73
+  with DBC or mDBC walls [M particle-evaluations/s]; ``..._cpu``: the same per CPU second
+  per thread;
+- ``sph_mdbc_cost_over_dbc``: the CPU cost of an mDBC evaluation over a DBC one [x];
+- ``sph_2d_dambreak_<N>k`` and ``..._cpu``: the 2D dam break, as above;
+- ``sph_memory_per_particle``: peak Python/numpy heap (tracemalloc) while a case is built and
+  run, divided by its particles, the largest over the cases [B];
+- ``sph_threads``: numba threads used;
+- ``sph_3d_candidates_per_neighbour``: entries of the cell strips a target visits per
+  neighbour within 2h (cells of size h, x-strips trimmed to the sphere's chord), from the
+  cell geometry; the strips build the Verlet pair lists (:mod:`wectool.sph.pairlist`) the
+  force kernels walk.
 """
 
 from __future__ import annotations
@@ -177,7 +140,7 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
     ap.add_argument("--steps", type=int, default=None, help="timed steps per case")
     ap.add_argument("--threads", type=int, default=None,
-                    help="numba threads (default: all); 1 gives CPU cost on a busy machine")
+                    help="numba threads (default: all); 1 gives the cost of one core")
     args = ap.parse_args(argv)
     if args.threads:
         numba.set_num_threads(args.threads)
