@@ -13,37 +13,24 @@ log x, error log y, one marker per method and setting) and a Markdown table.
 The correction: --correction FILE (e.g. from `wectool correct`), else fitted from the
 Case130 reference run (one amplitude: friction only, as in the design study).
 
---quick: the cheap rows plus one coarse SPH run (Case130, dp 0.2 m, 4 s; under a minute on
-the 2-core machine, instant once cached). Case149 then has no SPH run: its amplitude
-reference is the published SPH heave amplitude (0.02 m at dp 0.02 m, Ropero-Giralda et
-al. 2021) and 1 - d1 is not available. Runs are cached, so a rerun costs only the fast
-rows. A full run that fits this machine (2026-12-15, one thread per SPH run, two at a
-time: Case130 axisymmetric 503 s + 1,010 s, Case149 3D 2,766 s + 5,036 s):
-
-    python benchmarks/speed_accuracy.py --duration Case130=13 Case149=11 \
-        --dp Case130=0.04,0.03 Case149=0.1,0.085
-
-(13 s: the axisymmetric Case130 then stopped at ~18.7 s; with the ring splitting and the
-shifting it runs its whole 26 s at both dps (2026-12-22: 7 and 22 min on both cores, see
-the README), so --duration Case130=26 is the full case; 11 s covers Case149's comparison
-window from 7.9 s, two wave periods.) The full Case130 alone, both cores (2026-12-22):
+--quick: the cheap rows plus one coarse SPH run (Case130, dp 0.2 m, 4 s; under a minute,
+instant once cached). Case149 then has no SPH run: its amplitude reference is the published
+SPH heave amplitude (0.02 m at dp 0.02 m, Ropero-Giralda et al. 2021) and 1 - d1 is not
+available. SPH runs are cached (wectool.cache), so a rerun costs only the fast rows. The
+full cases (each SPH run takes tens of minutes to about an hour on two cores):
 
     python benchmarks/speed_accuracy.py --scenes Case130 --duration Case130=26 --dp Case130=0.04,0.03
-
-SPH 589 s (dp 0.04 m, amplitude error 2.7 %, 1 - d1 0.032 against dp 0.0303 m, 1,362 s);
-the linear models 6.2 % and 0.04, corrected (b_f 127.9 N s/m from the reference) 0.8-0.9 %
-and 0.022, in 0.15-0.6 ms; the BEM meshes 0.26-1.4 s. Case149 alone, both cores
-(2026-12-22; the correction the design study fits to its Case130 run at dp 0.0489 m):
-
     python benchmarks/speed_accuracy.py --scenes Case149 --duration Case149=11 \
         --dp Case149=0.1,0.085 --correction runs/wavebot_study/correction.h5
 
-SPH 2,101 s (dp 0.1 m, 61,712 particles; one core shared with another run for most of it;
-amplitude error 3.8 %, 1 - d1 0.032 against dp 0.085 m: 99,160 particles, 2,316 s, heave
-23.8 mm; the published 20 mm at 2 cm); the linear models 15 % and 0.16, corrected (b_f 135.6
-N s/m) 10.7-10.9 % and 0.15, in 0.2-0.35 ms; the BEM meshes 0.27-1.4 s, 14-15 %. Both dps
-are coarser than the 0.055 m the 0.11 m wave needs (the run warns: SPH damps a wave spanning
-1.1-1.3 particles), so part of the fast models' error here is the reference's weak wave.
+(11 s covers Case149's comparison window from 7.9 s, two wave periods; the correction is the
+one the design study fits.) Both Case149 dps are coarser than the 0.055 m its 0.11 m wave
+needs (the run warns: SPH damps a wave spanning 1.1-1.3 particles), so part of the fast
+models' error there is the reference's weak wave.
+
+Output: the rows on stdout and as a Markdown table in DIR/speed_accuracy.md, then one
+``name: value unit`` line per row, name = <scene>_<method>_<setting>: ``..._runtime`` [s],
+``..._amplitude_error`` [-] and ``..._one_minus_d1`` [-] (the last two where defined).
 
     python benchmarks/speed_accuracy.py [--quick] [--out DIR] [--correction FILE] [--scenes ...] [--dp DP | NAME=DP,DP ...] [--duration S | NAME=S ...]
 """
