@@ -11,31 +11,18 @@ and, in the axisymmetric mode, ring splitting and ring-mass exchange, the time-s
 reduction and the stability check. Nested phases are included in their parents
 (_neighbour_cells holds drift and _rebuild, which holds sort_particles, build and
 pair_lists; _evaluate holds interact and mDBC).
-A phase's figure is wall time per step; on a shared machine compare the cpu line.
+A phase's figure is wall time per step; when other processes share the cores, compare the
+cpu lines.
 
     python benchmarks/sph_phases.py                    # Case004 quick preset, 150 steps
     python benchmarks/sph_phases.py --quick            # 20 steps
     python benchmarks/sph_phases.py examples/case149_closed_loop.toml --steps 100
 
-Measured (Case004 quick: dp 0.1 m, h/dp 1.73, 59,840 particles of which 16,592 boundary;
-one thread, 2-core Xeon shared with other jobs, ms per step; "lists": Verlet pair lists
-(wectool.sph.pairlist, skin 0.05*2h, rebuilt every ~37 steps here), the step before them
-re-measured at 225.1 ms):
-
-    phase                    before   after (commits cf80d94, b370339, 619fdb8)   lists
-    interact (2 per step)     186.9   182.6                                       105.6
-    mdbc_density               28.1    27.8                                        18.8
-    _neighbour_cells           11.6     7.8      (2 drift checks + rebuilds)        4.0
-    predict + correct           2.3     1.2                                         1.1
-    hooks                       1.2     1.2                                         1.5
-    group forces (2)            0.7     0.7                                         0.7
-    whole step (wall)         233.4   224.0   (2.56e5 -> 2.67e5 particle-steps/s)  134.5
-                                              (4.45e5 particle-steps/s)
-
-With the lists (4.6M candidates for ~3.9M pairs within 2h, against 2.5 candidates per pair
-from the cell strips) a rebuild costs ~150 ms, mostly the two strip scans of the lists.
-Case149 quick (61,712 particles): 229.1 -> 141.7 ms per step.
-The pair kernels are 92 % of the step; see benchmarks/sph.py for what limits them.
+Output: a table of ms per step and calls per step for each phase, then ``name: value unit``
+lines: ``sph_phase_<module>_<function>`` [ms/step] for each phase, ``sph_step_wall`` and
+``sph_step_cpu`` (the whole step's wall and process CPU time) [ms/step], and
+``sph_particle_steps_per_s`` and ``sph_particle_steps_per_cpu_s`` (particles x steps per wall
+or CPU second).
 """
 
 from __future__ import annotations
