@@ -10,7 +10,13 @@ Then the headline figures: 51 frequencies 0.2-1.2 Hz at the coarsest mesh conver
 
 Timings include the mesh and the frequency-independent Rankine integrals, not numba
 compilation (a warm-up call runs first; the compile cost is measured in a fresh process
-with an empty numba cache). CPU time is reported because the machine may be shared.
+with an empty numba cache). Process CPU time is printed beside wall time, which other
+processes on the same cores inflate.
+
+Last lines, ``name: value unit``: ``bem_wavebot_{deep,depth2m}_<N>freq_{wall,cpu}`` [s] for
+the converged mesh, ``bem_converged_panels``, ``bem_converged_dA33_deep`` and ``..._dB33_deep``
+(its deviation from the finest mesh [%]), ``bem_cold_compile`` [s] and
+``bem_wavebot_resonance_<depth>`` [Hz].
 """
 
 from __future__ import annotations
