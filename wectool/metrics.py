@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import SceneError
+from .errors import SceneError, check_range
 
 
 def index_of_agreement(computed, reference) -> float:
@@ -26,10 +26,30 @@ def harmonic_fit(t, x, frequency: float) -> complex:
     """Complex amplitude X of x(t) ~ mean + Re(X exp(i 2 pi f t)), by linear least squares.
 
     ``abs(X)`` is the amplitude, ``np.angle(X)`` the phase [rad] of the record at ``frequency`` [Hz].
+    The fit has three unknowns (mean, cosine, sine), so it needs at least three samples at
+    distinct times; and the samples must cover at least one period (span plus one sample
+    interval >= 1/frequency): over less, the mean and the harmonic are not separable from
+    the record and the amplitude is whatever the window happens to hold. Raises SceneError
+    otherwise, and on non-finite samples.
     """
     t = np.asarray(t, float)
     x = np.asarray(x, float)
+    check_range("frequency", frequency, 0.0, low_open=True)
+    if t.ndim != 1 or t.shape != x.shape:
+        raise SceneError("records", f"t and x must be 1-D arrays of one length (got {t.shape}, {x.shape})")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
+        raise SceneError("records", "the record contains non-finite times or samples")
+    n = len(np.unique(t))
+    if n < 3:
+        raise SceneError("records", f"{n} distinct sample times; a fit of mean + cos + sin needs at least 3")
+    covered = np.ptp(t) * n / (n - 1)  # span plus one mean sample interval
+    if covered < (1.0 - 1e-6) / frequency:
+        raise SceneError("records", f"the samples cover {covered:.4g} s, less than one period ({1.0 / frequency:.4g} s) "
+                         f"at {frequency:g} Hz; give a longer record")
     w = 2 * np.pi * frequency
     m = np.column_stack([np.cos(w * t), -np.sin(w * t), np.ones_like(t)])
-    (a, b, _), *_ = np.linalg.lstsq(m, x, rcond=None)
+    (a, b, _), _, rank, _ = np.linalg.lstsq(m, x, rcond=None)
+    if rank < 3:
+        raise SceneError("records", f"the sample times alias {frequency:g} Hz (e.g. two samples per period in "
+                         "phase with it): mean, cosine and sine cannot be told apart")
     return complex(a, b)

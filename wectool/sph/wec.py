@@ -50,6 +50,7 @@ import hashlib
 import json
 import math
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -230,7 +231,8 @@ def _wavelength(wave) -> float:
 
 def available_memory() -> float | None:
     """Memory [B] a new allocation can get without swapping (psutil if installed, else
-    MemAvailable of /proc/meminfo); None where unknown."""
+    MemAvailable of /proc/meminfo); None where unknown, with a warning that the memory
+    guard of :func:`check_resources` is then off."""
     try:
         import psutil
 
@@ -241,8 +243,12 @@ def available_memory() -> float | None:
         for line in Path("/proc/meminfo").read_text().splitlines():
             if line.startswith("MemAvailable:"):
                 return float(line.split()[1]) * 1024.0
-    except OSError:
-        pass
+    except OSError as exc:
+        reason = f"/proc/meminfo cannot be read ({exc})"
+    else:
+        reason = "/proc/meminfo has no MemAvailable line"
+    warnings.warn(f"available memory unknown: psutil is not installed and {reason}; the memory guard of SPH "
+                  "runs is off (install psutil to turn it on)", stacklevel=2)
     return None
 
 
@@ -406,7 +412,8 @@ def compare(series: dict, ts, fixed: bool, t_start: float = 0.0, frequency: floa
     """Willmott's d1 of SPH against the fast model over t >= t_start on the fast model's
     grid: heave z and velocity v of a moving float; for a fixed float the vertical force
     (minus its mean) against the wave excitation force. With ``frequency`` [Hz] also the
-    harmonic amplitudes (SPH, fast model) of those records."""
+    harmonic amplitudes (SPH, fast model) of those records, left out with a warning when the
+    window holds less than one period."""
     from ..metrics import harmonic_fit, index_of_agreement
 
     keep = ts.t >= t_start
@@ -426,8 +433,14 @@ def compare(series: dict, ts, fixed: bool, t_start: float = 0.0, frequency: floa
         if name != "pto_force":
             out[f"d1_{name}"] = index_of_agreement(c, e)
         if frequency is not None:
-            out[f"amplitude_{name}_sph"] = abs(harmonic_fit(t, c, frequency))
-            out[f"amplitude_{name}_fast"] = abs(harmonic_fit(t, e, frequency))
+            try:
+                amplitudes = abs(harmonic_fit(t, c, frequency)), abs(harmonic_fit(t, e, frequency))
+            except SceneError as exc:  # a window too short to hold one period: no amplitudes
+                warnings.warn(f"comparison window {t[0]:.4g}-{t[-1]:.4g} s: no harmonic amplitudes ({exc})",
+                              stacklevel=2)
+                frequency = None
+                continue
+            out[f"amplitude_{name}_sph"], out[f"amplitude_{name}_fast"] = amplitudes
     return out
 
 
