@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomicio import atomic_h5
-from .errors import SceneError
+from .errors import SceneError, check_range
 
 FORMAT = "wectool-correction"
 
@@ -127,15 +127,31 @@ def fit_correction(omega, delta_re, v_factor, area: float, rho: float = 1000.0, 
     omega, delta_re, v_factor = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (omega, delta_re, v_factor))
     if not (omega.shape == delta_re.shape == v_factor.shape) or omega.size == 0:
         raise SceneError("correction", "omega, delta_re and v_factor must be non-empty arrays of one length")
-    if not np.all(np.isfinite(delta_re)):
-        raise SceneError("correction", "the impedance difference contains non-finite values")
+    for name, values in (("omega", omega), ("delta_re", delta_re), ("v_factor", v_factor)):
+        if not np.all(np.isfinite(values)):
+            raise SceneError(f"correction.{name}", f"contains non-finite values at indices "
+                             f"{np.flatnonzero(~np.isfinite(values)).tolist()}")
+    if np.any(omega <= 0):
+        raise SceneError("correction.omega", "frequencies must be > 0 rad/s")
+    if np.any(v_factor < 0):
+        raise SceneError("correction.v_factor", "describing factors must be >= 0 m/s")
+    check_range("correction.area", area, 0.0, low_open=True)
+    check_range("correction.rho", rho, 0.0, low_open=True)
     degree = min(int(degree), max(len(np.unique(omega)) - 1, 0))
     w = np.ones_like(omega) if weights is None else np.asarray(weights, dtype=float)
+    if w.shape != omega.shape or not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise SceneError("correction.weights", "must be finite, >= 0 and one per observation")
     scale = float(np.max(omega)) or 1.0
     cols = [(omega / scale) ** p for p in range(degree, -1, -1)]
     spread = np.ptp(v_factor) / max(np.max(np.abs(v_factor)), 1e-300)
     fit_cd = spread > 0.1 and len(omega) > degree + 1
-    notes = "" if fit_cd else "one velocity amplitude only: Cd not identifiable, fitted as linear friction"
+    if fit_cd:
+        notes = ""
+    elif spread <= 0.1:
+        notes = "one velocity amplitude only: Cd not identifiable, fitted as linear friction"
+    else:
+        notes = (f"{len(omega)} observations for {degree + 2} unknowns: Cd not identifiable, "
+                 "fitted as linear friction")
     if fit_cd:
         cols.append(v_factor * 0.5 * rho * area)
     a = np.stack(cols, axis=1) * w[:, None]
