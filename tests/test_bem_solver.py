@@ -195,14 +195,20 @@ def test_lid_no_spikes_wavebot_0p1_to_3hz():
 
 @pytest.mark.parametrize("depth", [math.inf, 2.0, 1.5])
 def test_wavebot_heave_resonance(depth):
-    """Resonance of Zi = B + i(w(M + A) - K/w), M = 858 kg, equals the undamped estimate
-    sqrt(K/(M + A))/(2 pi) with our A33, and sits near the 0.65 Hz the study reads."""
+    """The resonance (zero of Im Zi = w(M + A) - K/w, M = 858 kg) is the root of the reactance
+    computed directly at the BEM's nodes, and sits at the study's reading (all methods)."""
     dev = wectool.wavebot()
     om = 2 * np.pi * np.linspace(0.5, 0.8, 7)
     hd = solve(dev, om, depth=depth, panel_size=0.1, infinite_frequency=False)
-    f_r, f_est, _ = heave_resonance(hd, 858.0)
-    assert f_r == pytest.approx(f_est, rel=2e-3)
-    assert 0.6 < f_r < 0.7
+    f_r, _, _ = heave_resonance(hd, 858.0)
+    a, _, _, k = hd.heave()
+    react = om * (858.0 + a) - k / om
+    i = int(np.argmax(react > 0))  # first node above resonance
+    assert i > 0 and react[i - 1] < 0
+    f_lin = (om[i - 1] - react[i - 1] * (om[i] - om[i - 1]) / (react[i] - react[i - 1])) / (2 * np.pi)
+    assert f_r == pytest.approx(f_lin, rel=2e-3)  # spline root vs linear root between two nodes
+    published = references.wavebot_study()["radiation_multisine_case063_mask2b"]["resonance_hz_all_methods"]
+    assert f_r == pytest.approx(published, abs=0.03)
 
 
 def test_finite_depth_solution_tends_to_deep():
@@ -266,7 +272,11 @@ def test_cli_bem_writes_hydro_file(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "heave resonance" in text and "wrote" in text
     hd = wectool.HydroData.load(out)
-    assert hd.depth == 2.0 and len(hd.omega) == 11 and (tmp_path / "b.h5").is_file()
+    assert hd.depth == 2.0 and np.allclose(hd.omega, 2 * np.pi * np.linspace(0.4, 0.9, 11))
+    import h5py
+
+    with h5py.File(tmp_path / "b.h5", "r") as f:  # BEMIO: added mass / rho, heave = index 2
+        assert np.allclose(f["body1/hydro_coeffs/added_mass/all"][()][2, 2], hd.added_mass[:, 0, 0] / hd.rho)
     assert main(["bem", str(tmp_path / "missing.toml")]) == 2
 
 
