@@ -62,33 +62,22 @@ from .output import KINDS, SeriesWriter, sample
 from .settings import Settings
 
 # quick: coarse (at most 10 s simulated in 3D, 12 s in waves: the float's comparison window
-# opens after ~7 s, when the wave front has arrived; the whole run in the cheap
-# axisymmetric mode); paper: the study's dp. 3D quick uses coefsound 6 and h/dp = 1.73
-# (coefh 1.0): with coefsound 3 the water is compressed 8.5 % at the floor of the 2 m wave
-# tank and its bottom rows sank into the floor near the paddle and under the float until
-# the run blew up at t = 1.48 s (Case149, density 794 kg/m^3); coefh 1.0 halves the cost
-# of a step against 1.2 (neighbours) and did not change that.
+# opens after ~7 s, when the wave front has arrived); paper: the study's dp. 3D quick uses
+# coefsound 6 (with coefsound 3 the water is compressed 8.5 % at the floor of the 2 m wave
+# tank and its bottom rows sink into the floor) and h/dp = 1.73 (coefh 1.0, half the cost
+# of a step at coefh 1.2).
 PRESETS = {
     "quick": {"dp": 0.10, "coefsound": 6.0, "coefh": 1.0, "max_duration": 10.0},
     "paper": {"dp": 0.02, "coefsound": 10.0, "max_duration": math.inf},
 }
-# axisymmetric: h/dp = 2.12 (coefh 1.5). At h/dp = 1.41 (coefh 1.0, DualSPHysics' 2D
-# default) the particle lattice is stiff below dp: the float pushed down dp/2 slowly felt
-# 13 % more than rho*g*A_wp*dz (dp 0.05 m; tests/test_sph_axisymmetric.py), with hysteresis,
-# so Case130 scaled to 100 N (heave 0.014 m) moved half as far as the linear model (d1_z
-# 0.64); at 2.12 the excess is 3 % and the 100 N heave 0.0124 m (d1_z 0.87). 4.4x the
-# neighbours, a 1.5x longer time step: on one core about the cost per simulated second of
-# 1.41 (Case130 at dp 0.03 m, 28 min of stepping against 30), on both 1.4x (Case130 quick,
-# 411 s against 290 s of stepping). The price: a fixed float's load creeps up after the
-# settling (dp 0.05 m, +22 N in 10 s, half what it was before the 2D free-surface
-# threshold of shifting; none at 1.41), so a free float drifts up (~0.8 cm over Case063's
-# 100 s). Before the particle shifting, h/dp = 1.70 let the fluid rows next to the floor
-# slide (a lattice shear instability) within 1 s of a disturbance; with it the fluid stays
-# at rest. Quick runs longer than 30 s (Case063's 100 s multisine) at dp 0.05 m. Particle
-# shifting (A = 2, DualSPHysics' coefficient) keeps unequal rings near the axis from
-# pressing fluid through the walls (see axisymmetric). Walls free-slip (visco_bound 0, see
-# physics): the artificial viscosity's Stokes layer on the hull damped Case130 scaled to
-# 100 N (dp 0.0489 m) to 13.5 mm of heave against 14.4 mm linear; free slip 13.9-14.0 mm
+# axisymmetric (docs/axisymmetric.md): h/dp = 2.12 (coefh 1.5); at DualSPHysics' 2D 1.41
+# the particle lattice is stiff below dp (the float pushed down dp/2 slowly feels 13 % more
+# than rho*g*A_wp*dz; tests/test_sph_axisymmetric.py). The price is a slow upward drift of
+# a free float (1.2 mm by 23 s of Case130 at 100 N). Runs longer than 30 s (Case063's 100 s multisine) take dp
+# 0.05 m. Particle shifting (A = 2, DualSPHysics' coefficient) keeps unequal rings near the
+# axis from pressing fluid through the walls. Walls free-slip (visco_bound 0, see physics):
+# the artificial viscosity's Stokes layer on the hull damps a small-amplitude float (Case130
+# scaled to 100 N: 13.5 mm of heave with it, 14.0 mm free slip, 14.4 mm linear).
 AXISYMMETRIC_PRESETS = {
     "quick": {"dp": 0.04, "coefsound": 10.0, "coefh": 1.5, "max_duration": math.inf,
               "long_run": 30.0, "long_run_dp": 0.05, "shifting": 2.0, "visco_bound": 0.0},
@@ -100,16 +89,13 @@ MODES = ("auto", "axisymmetric", "3d")
 KEYS = ("preset", "mode", "dp", "duration", "settle", "trim", "coefsound", "coefh", "alpha", "visco_bound", "shifting",
         "cfl", "every",
         "threads", "checkpoint_every", "checkpoint_wall", "allow_large")
-# Memory of a run: the process (Python, numpy, numba and the loaded kernels: 177 MB peak
-# RSS) plus 1451 B per particle (754 B before the pair lists of wectool.sph.pairlist: int32
-# candidates, ~170 per particle at h/dp = 2.08), the slope of peak RSS between the
-# radiation tank at dp = 0.1 and 0.06 m (27k and 112k particles; `python
-# benchmarks/sph_memory.py`; 1454 B between 0.15 and 0.1 m with --quick), rounded up for
-# the copy a checkpoint restore reads.
+# Memory of a run: the process (Python, numpy, numba and the loaded kernels: ~180 MB peak
+# RSS) plus ~1450 B per particle, the slope of peak RSS between the radiation tank at dp =
+# 0.1 and 0.06 m (`python benchmarks/sph_memory.py` prints both), rounded up for the copy
+# a checkpoint restore reads.
 BASE_MEMORY, BYTES_PER_PARTICLE = 200e6, 1800.0
-# A checkpoint file: 291 B per particle measured (radiation tank, dp = 0.1 m, 27k
-# particles, 8.0 MB; 261 B before the pair lists' build positions were saved); while one
-# is written the previous one still exists.
+# A checkpoint file: ~290 B per particle (radiation tank, dp = 0.1 m, 27k particles,
+# 8.0 MB); while one is written the previous one still exists.
 CHECKPOINT_BYTES_PER_PARTICLE = 350.0
 
 
