@@ -16,9 +16,8 @@ from ..errors import SceneError, check_range
 from .kernels import smoothing_length
 
 WEC_COEFH = 1.2
-# below this many particles a parallel launch costs more than it saves. Two threads on the
-# quiet 2-core machine, axisymmetric Case063 (ms per step, 3000 steps): 974 particles 0.7
-# against 0.9 on one; 1,998: 1.1 / 1.7; 4,720: 2.3 / 3.8
+# below this many particles a parallel launch costs more than it saves (axisymmetric
+# Case063, two threads against one: 1.3x faster per step at ~1,000 particles, 1.6x at ~5,000)
 SERIAL_BELOW = 1_000
 DAMBREAK_COEFH = 1.0
 
