@@ -13,35 +13,23 @@ fluid and the shift would lift the rows below the surface into it. Which rows th
 depends on h/dp, so the threshold on div r comes from the lattice itself
 (:func:`free_surface_div`): below a flat surface on the dp lattice each row has its (div r,
 |grad C|*dp), and every row down to the last whose gradient exceeds INTERIOR_GRADIENT is
-left alone, the threshold half-way between that row's div r and the next one's. In 2D
-the rows are (1.25, 0.44), (1.85, 0.06), (1.98, 0) at h/dp = 1.41, DualSPHysics' 2D
-default (threshold 1.92), (1.21, 0.39), (1.73, 0.11), (1.98, 0.002) at 1.70 (coefh 1.2,
-the default here; 1.86) and (1.17, 0.33), (1.59, 0.15), (1.91, 0.03), (2.00, 0) at the
-axisymmetric presets' 2.12 (1.95); in 3D (1.93, 0.39), (2.70, 0.11), (2.99, 0.002) at
-1.73 (2.85; DualSPHysics' 2.75 leaves out the same two rows) and (1.86, 0.33), (2.52,
-0.15), (2.92, 0.02), (3.00, 0) at 2.12, the quarter-domain runs beside the axisymmetric
-ones (2.96; 2.75 lifted the third row, as 1.75 did in 2D). DualSPHysics' 2D value, 1.5,
-leaves out only the surface row, which at 2.12 lets the
-second row (|grad C| 0.15/dp) be shifted up into the surface: a fixed float in still
-water (r-z, dp = 0.05 m, 8516 N at rest) then gains 37 N of load in 10 s and the water's
-centre of mass rises 0.37 mm (potential energy the shift puts in). 1.75 leaves out the
-second row at 2.12 (22 N and 0.10 mm), but the third (|grad C| 0.03/dp) is still lifted:
-the centre of mass rises 0.10 mm in 10 s at dp 0.0489 m (from 1 to 7 s after the
-settling, free-slip walls), 0.005 mm with the third row left out too (threshold 2.0); and
-Case130 scaled to 100 N (r-z, dp 0.0489 m), whose moving fluid the shift acts on (it goes with |v|),
-drifted up 2.0 mm by 23 s with 1.75 (d1_z 0.928 against the linear model), 1.2 mm with
-1.95 (d1_z 0.951). (The rest of the creep goes with the delta-SPH
-density diffusion: 9 N in 10 s at delta = 0.05, 32 N at 0.2, at 1.75.) Near a wall the
-boundary particles fill the kernel, so a fluid particle that has come closer than the
-lattice spacing is moved back out.
+left alone, the threshold half-way between that row's div r and the next one's: in 2D
+1.92 at h/dp = 1.41 (DualSPHysics' 2D default), 1.86 at 1.70 (coefh 1.2, the default here)
+and 1.95 at the axisymmetric presets' 2.12; in 3D 2.85 at 1.73 and 2.96 at 2.12. A lower
+threshold (DualSPHysics' 2D 1.5, or 1.75 at h/dp 2.12) shifts the second or third row
+(|grad C| 0.15/dp and 0.03/dp at 2.12) up into the surface: the water's centre of mass
+rises, a fixed float's load creeps up and a free float drifts up (Case130 scaled to 100 N,
+r-z, dp 0.0489 m: 2.0 mm by 23 s with 1.75, 1.2 mm with 1.95, the rest of it going with
+the delta-SPH density diffusion). Near a wall the boundary particles fill the kernel, so
+a fluid particle that has come closer than the lattice spacing is moved back out.
 
 Why it matters most in the axisymmetric mode: a ring's meridian area there is m*w_b/rho_b
 with w = r0/r (see :mod:`axisymmetric`), and rings with w from 0.3 to 2 lie side by side
 near the axis at the spacing of rings of w = 1. The pressure force's p_a + p_b form then
 sees sum_b V_b gradW != 0: the background pressure pushes a light ring away from its heavy
-neighbours, into the float's bottom or the floor (the failure traced in
-:mod:`axisymmetric`). Shifting moves the rings to the spacing their areas ask for, the
-heavy ones further apart, which is where that sum vanishes.
+neighbours, into the float's bottom or the floor (see docs/axisymmetric.md). Shifting
+moves the rings to the spacing their areas ask for, the heavy ones further apart, which is
+where that sum vanishes.
 
 The concentration gradient is taken from the neighbour view of the step's last force
 evaluation (the symplectic corrector's, at the predicted state), as DualSPHysics does; the
