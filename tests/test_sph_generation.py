@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+import trimesh
 
 from wectool import sph
 
@@ -11,7 +12,6 @@ from sph_cases import tank_case
 
 
 def test_mesh_box_matches_analytic_box():
-    trimesh = pytest.importorskip("trimesh")
     dp, th = 0.05, 0.15
     box = sph.Box((0.0, 0.0, 0.0), (0.5, 0.4, 0.3))
     mesh = sph.Mesh(trimesh.creation.box(extents=(0.5, 0.4, 0.3)).apply_translation((0.25, 0.2, 0.15)))

@@ -74,20 +74,43 @@ def test_example_scenes_validate():
 
 @pytest.mark.parametrize("mode, dp", [("3d", 0.2), ("axisymmetric", 0.1)])
 def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro, mode, dp):
+    """The run's series, recorded every step, against the physics of the float: the PTO
+    column is the scene's forcing 800 N cos(2 pi 0.6 t); the heave is the trapezoidal
+    integral of the heave velocity (the integrator's own rule, to round-off); the velocity
+    is the integral of (fluid force + PTO + trim - M g)/M, within 10 % of what the PTO
+    force alone would give over the run (the integrator takes the mid-step fluid force,
+    the file the end-of-step one: 3-4 % off at these dp); at t = 0 the float rests at its
+    design draft, the fluid carries rho0*g*V_submerged (10 %: this coarse hull misses it by
+    up to 5 %) and with the ballast it holds the weight M g (1 %). The plot is a drawn
+    image."""
+    from matplotlib.image import imread
+
     numba.set_num_threads(1)
     try:
-        scene = _scene({"preset": "quick", "mode": mode, "dp": dp, "duration": 0.06, "every": 0.01,
+        scene = _scene({"preset": "quick", "mode": mode, "dp": dp, "duration": 0.06, "every": 1e-5,
                         "settle": 0.05})
         h5, png = run_scene(scene, tmp_path, hydro=analytic_wavebot_hydro, progress=False)
     finally:
         numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     s = read_series(h5)
-    assert png.is_file() and png.stat().st_size > 0
-    assert s["time"][0] == 0.0 and s["time"][-1] >= 0.06 - 1e-9
-    np.testing.assert_allclose(s["pto_force"], scene.force.force(s["time"]), rtol=1e-12, atol=1e-9)
+    t, z, v, fz = s["time"], s["heave"], s["heave_velocity"], s["fluid_force"][:, 2]
+    mass, g, f0, w = 858.0, 9.81, 800.0, 2 * math.pi * 0.6
+    trim = s["attrs"]["trim_body"]
+    assert t[0] == 0.0 and t[-1] >= 0.06 - 1e-9 and len(t) > 10
+    np.testing.assert_allclose(s["pto_force"], f0 * np.cos(w * t), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(z, np.r_[0.0, np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))],
+                               rtol=0, atol=1e-12 * np.abs(z).max())
+    np.testing.assert_allclose(s["position"][:, 2], z, rtol=0, atol=1e-12)
+    accel = (fz + s["pto_force"] + trim - mass * g) / mass
+    momentum = np.r_[0.0, np.cumsum(0.5 * (accel[1:] + accel[:-1]) * np.diff(t))]
+    assert np.abs(v - momentum).max() < 0.1 * f0 / mass * t[-1], np.abs(v - momentum).max()
+    assert v[-1] > 0.0  # 800 N up from rest
+    rho_g_v = 1000.0 * g * wectool.wavebot().hydrostatics().volume
+    assert fz[0] == pytest.approx(rho_g_v, rel=0.1)
+    assert fz[0] + trim == pytest.approx(mass * g, rel=0.01)
+    image = imread(png)
+    assert image.ndim == 3 and min(image.shape[:2]) > 100 and image[..., :3].std() > 0.01
     assert {"d1_z", "d1_v", "dp", "particles", "wall_s"} <= set(s["attrs"])
-    # the float starts at rest at its design draft: the fluid carries its weight
-    assert s["fluid_force"][0, 2] == pytest.approx(scene.device.mass * 9.81, rel=0.1)
 
 
 @pytest.mark.slow
