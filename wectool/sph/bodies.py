@@ -15,14 +15,14 @@ I_w dW/dt = T - W x (I_w W)  (I_w = R I R^T), restricted to its free degrees of 
 ``fraction`` is the part of the body inside the simulated domain (1/4 for a quarter
 domain cut by two symmetry planes): the fluid force on that part, divided by it, is the
 force on the whole body. ``F_ext`` is the sum of the external heave forces
-``f.force(t, z, v)`` (the shared PTO objects: a closed-loop PIController evaluated from
+``f.force(t, z, v)`` (the PTO objects of the fast model: a closed-loop PIController evaluated from
 the instantaneous heave z and velocity v, or a prescribed open-loop signal).
 
 ``F_trim`` ballasts the body to its design draft, as a model is ballasted in a tank: a
 particle hull is a staircase of dp-sized particles and its buoyancy at the design draft
 differs from the Device's displaced mass by a few per cent at a coarse dp (Case149 at
-dp = 0.1 m: the fluid carries 8610 N of the 8417 N weight, so the free float rose by 14 mm
-before the first wave arrived and heaved about a mean of +8.7 mm). :meth:`RigidBody.trim_to` sets F_trim = M*g - F_z from
+dp = 0.1 m: the fluid carries 8610 N of the 8417 N weight; untrimmed, the free float rises
+14 mm before the first wave arrives). :meth:`RigidBody.trim_to` sets F_trim = M*g - F_z from
 the mean heave load at rest on the body held at its design position
 (:meth:`Simulation.settle`); it is 0 unless set, and the recorded ``pto_force`` leaves it out.
 
@@ -350,7 +350,7 @@ class RigidBody:
         from .checkpoint import attrs_restore
 
         attrs_restore(self, state, self.STATE)
-        self.trim = float(state.get("trim", 0.0))  # checkpoints from before the trim: none
+        self.trim = float(state.get("trim", 0.0))  # a checkpoint without a trim: none
         saved = state.get("saved")
         self._saved = None if saved is None else tuple(np.array(saved[k]) for k in "XVRW")
         for k, f in enumerate(self.forces):

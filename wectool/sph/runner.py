@@ -128,7 +128,7 @@ class Simulation:
 
     @contextmanager
     def _threads(self):
-        """Small runs go serial: on 2 shared cores a parallel launch can cost milliseconds."""
+        """Small runs go serial: below SERIAL_BELOW particles a parallel launch costs more than it saves."""
         n = self.settings.threads or (1 if self.particles.n < SERIAL_BELOW else None)
         before = numba.get_num_threads()
         if n:
