@@ -11,34 +11,18 @@ from wectool.bem import heave_resonance, solve
 from wectool.bem.mesh import panel_mesh
 from wectool.bem.solver import Problem
 from wectool.errors import SceneError
-from wectool.validation import references
+from wectool.validation import cases, references
 from wectool.waves import group_velocity, wavenumber
 
 RHO, G = 1000.0, 9.81
 
 
-def hemisphere(a=1.0):
-    th = np.linspace(0, np.pi / 2, 201)
-    prof = np.array([(0, 0.0)] + [(a * np.cos(t), -a * np.sin(t)) for t in th])
-    prof[-1, 0] = 0
-    return wectool.Device(wectool.AxisymmetricHull(prof, name="hemisphere"), mass=RHO * 2 / 3 * np.pi * a**3,
-                          dofs=("surge", "heave", "pitch"))
-
-
 def test_hemisphere_heave_against_hulme_1982():
-    """Hulme (1982), J. Fluid Mech. 121: A and B of a floating hemisphere, K a = 0.1 ... 3,
-    within 2 % (moderate mesh: 0.05 a panels, 54 per meridian strip x 128 sectors, lid on)."""
-    ref = references.hulme_1982_hemisphere()
-    ref = ref[(ref[:, 0] >= 0.1) & (ref[:, 0] <= 3.0)]
-    om = np.sqrt(ref[:, 0] * G)
-    hd = solve(hemisphere(), om, panel_size=0.05, headings=())
-    m = RHO * 2 / 3 * np.pi
-    A = hd.added_mass[:, 0, 0] / m
-    B = hd.radiation_damping[:, 0, 0] / (m * om)
-    assert np.all(np.abs(A / ref[:, 1] - 1) < 0.02)
-    assert np.all(np.abs(B / ref[:, 2] - 1) < 0.02)
-    # infinite frequency: the image of the hemisphere is the sphere, A_inf = rho V / 2
-    assert hd.added_mass_inf[0, 0] / m == pytest.approx(0.5, rel=0.02)
+    """Hulme (1982), J. Fluid Mech. 121: A and B of a floating hemisphere, K a = 0.1-2.5,
+    within 2 %, and A(inf) = rho V / 2 (moderate mesh: 0.05 a panels, lid on); the case of
+    the validation report."""
+    comparison = cases.bem_hemisphere()
+    assert not comparison.failures(), comparison.failures()
 
 
 def cylinder_heave_eigen(a, T, h, omega, n=30, m=60):

@@ -16,6 +16,7 @@ from wectool.sph.particles import Particles
 from wectool.sph.reflection import harmonic, reflection_regular, reflection_spectral, separate
 from wectool.sph.wavemaker import (Components, Piston, evanescent_wavenumbers, gauge_transfer,
                                    stroke_ratio)
+from wectool.validation import cases
 from wectool.waves import IrregularWave, RegularWave, wavenumber
 
 
@@ -196,24 +197,9 @@ def test_beach_layers_and_ghosts():
 # -- a short, coarse flume run ----------------------------------------------------------------
 
 def test_coarse_flume_generates_target_wave(one_thread):
-    """Shallow flume (h = 0.3 m, kh = 0.78) at dp = h/10 with beach and damping, 4.8 s: the
-    paddle follows the transfer function, and one wavelength away the fully developed
-    wave has the target height within 20 % at this coarse resolution (H = 1.5 dp;
-    measured 0.0447 m in period 3 and 0.0412 m in period 4 with a reflecting wall); the
-    water level stays put."""
-    from wectool.sph.flume import flume
-    from wectool.sph.settings import Settings
-
-    wave = RegularWave(0.045, 1.5, depth=0.3)
-    L = wave.length
-    fl = flume(wave, 0.03, toe=1.5 * L, probe_x=[L], ramp=1.5, absorb=False,
-               settings=Settings(dim=2, integrator="verlet"))
-    fl.piston.record = True
-    rec = fl.run(4.8, every=0.02)
-    hist = np.array(fl.piston.history)
-    late = hist[:, 0] > 1.5
-    stroke = 0.5 * (hist[late, 1].max() - hist[late, 1].min())
-    assert stroke == pytest.approx(0.5 * 0.045 * stroke_ratio(wave.k * 0.3), rel=1e-3)
-    a = fl.analyse(rec, 4.8 - wave.period, 4.8)
-    assert a["height_wg1"] == pytest.approx(0.045, rel=0.2)
-    assert abs(np.nanmean(rec["wg1"])) < 0.005
+    """Shallow flume (h = 0.3 m, kh = 0.78) at dp = h/10 with a beach, 4.8 s: the paddle
+    follows first-order wavemaker theory, and one wavelength away the developed wave has the
+    target height within 20 % at this coarse resolution (H = 1.5 dp); the water level stays
+    put. The validation report's case."""
+    comparison = cases.flume_wave()
+    assert not comparison.failures(), comparison.failures()

@@ -8,10 +8,11 @@ import pytest
 from conftest import A_INF, analytic_hydro, analytic_irf, analytic_k
 from wectool.control import MonochromaticForce, PIController
 from wectool.errors import InstabilityError
-from wectool.metrics import harmonic_fit, index_of_agreement
+from wectool.metrics import harmonic_fit
 from wectool.model import Correction, FrequencyModel
 from wectool.timedomain import Cummins, added_mass_inf, fit_radiation, radiation_irf
 from wectool.waves import IrregularWave
+from wectool.validation import cases
 
 CASE130 = MonochromaticForce(800.0, 0.60, ramp_time=5.0)
 
@@ -45,17 +46,12 @@ def test_state_space_fit_reproduces_a_and_b(analytic_wavebot_hydro):
     assert np.max(np.abs(rad.irf(t) - analytic_irf(t))) < 0.03 * analytic_irf(0.0)
 
 
-def test_case130_steady_state_matches_frequency_domain(wavebot_device, wavebot_hydro):
-    """Case130 (800 N at 0.60 Hz) on the BEM WaveBot (deep water; the tank is 1.5 m deep)."""
-    fd = FrequencyModel(wavebot_device, wavebot_hydro).response_to_force(800.0, CASE130.omega)
-    ts = Cummins(wavebot_device, wavebot_hydro).run(120.0, 0.01, CASE130)
-    last = _last_periods(ts, 0.6)
-    for name, ref in (("z", fd.z), ("v", fd.v)):
-        x = getattr(ts, name)[last]
-        amp = harmonic_fit(ts.t[last], x, 0.6)
-        assert abs(amp) == pytest.approx(abs(ref), rel=0.01)
-        assert abs(np.angle(amp / ref)) < 0.01
-        assert index_of_agreement(x, np.real(ref * np.exp(1j * CASE130.omega * ts.t[last]))) > 0.99
+def test_case130_steady_state_matches_frequency_domain(wavebot_hydro):
+    """Case130 (800 N at 0.60 Hz) on the BEM WaveBot (deep water; the tank is 1.5 m deep):
+    the Cummins steady state within 1 % in amplitude and 0.01 rad in phase of the frequency
+    domain, d1 over 0.99; the validation report's case."""
+    comparison = cases.cummins_steady_state(wavebot_hydro)
+    assert not comparison.failures(), comparison.failures()
 
 
 def test_state_space_agrees_with_convolution(wavebot_device, analytic_wavebot_hydro):

@@ -5,32 +5,20 @@ import math
 import numpy as np
 import pytest
 
-from wectool.waves import RegularWave, IrregularWave, group_velocity, jonswap, pierson_moskowitz, wavelength, wavenumber
+from wectool.waves import RegularWave, IrregularWave, group_velocity, jonswap, pierson_moskowitz
 from wectool.errors import SceneError
+from wectool.validation import cases
 
 G = 9.81
 
 
-@pytest.mark.parametrize("depth", [0.01, 0.5, 2.0, 50.0, 1e4])
-def test_dispersion_residual_machine_precision(depth):
-    omega = np.geomspace(1e-3, 30.0, 400)
-    k = wavenumber(omega, depth)
-    resid = omega**2 - G * k * np.tanh(k * depth)
-    assert np.max(np.abs(resid) / omega**2) < 1e-13
-
-
-def test_dispersion_limits():
-    omega = np.array([2.0, 5.0])
-    assert np.allclose(wavenumber(omega, 1e3), omega**2 / G, rtol=1e-14)  # deep
-    assert np.allclose(wavenumber(omega, math.inf), omega**2 / G, rtol=0)
-    h = 1e-4  # shallow: k = omega / sqrt(g h)
-    assert np.allclose(wavenumber(omega, h), omega / np.sqrt(G * h), rtol=1e-4)
-
-
-def test_paper_wavelengths():
-    # wavebot_paper.json: T = 1.58 s -> about 3.90 m, T = 1.54 s -> about 3.70 m in 2 m water
-    assert wavelength(1.58, 2.0) == pytest.approx(3.90, abs=0.02)
-    assert wavelength(1.54, 2.0) == pytest.approx(3.70, abs=0.02)
+def test_dispersion_against_closed_forms():
+    """Residual of omega^2 = g k tanh(kh) at machine precision over depths 0.01 m-10 km, the
+    deep (exact at infinite depth) and shallow limits, and the study's wavelengths (3.70 m
+    at T = 1.54 s, 3.90 m at T = 1.58 s in 2 m of water) within 2 cm: the validation
+    report's case."""
+    comparison = cases.dispersion()
+    assert not comparison.failures(), comparison.failures()
 
 
 def test_group_velocity_limits():

@@ -1,0 +1,7 @@
+"""``python -m wectool.validation``: write the validation report (see :mod:`.report`)."""
+
+import sys
+
+from .report import main
+
+sys.exit(main())
