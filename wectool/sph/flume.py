@@ -15,9 +15,9 @@ flume, for absorption tests). dp is adjusted to the nearest value with depth/dp 
 the floor and the free surface lie on the particle lattice (fluid dp/2 from every wall).
 
 Cost: the study's flume (h = 2 m, T = 1.54 s) holds about 17 m^2 of water, 10k particles at
-dp = 0.045 m; 10.8 s of it took 31k Verlet steps, 970 s on one loaded core. On this
-machine the generated height came out 5-6 % below the linear target at dp = 0.045-0.067
-(H/dp = 1.4-2.4), with reflection from beach + damping + AWAS of 1-2 %.
+dp = 0.045 m; 10.8 s of it take 31k Verlet steps. The generated height is 5-6 % below the
+linear target at dp = 0.045-0.067 m (H/dp = 1.4-2.4: SPH damps a wave spanning few
+particles), with reflection from beach + damping + AWAS of 1-2 %.
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ Precision. Positions stay float64: a 7-digit float32 position in a 10 m tank res
 only ~1 micron, and the time integration of x += v*dt with dt ~ 1e-5 s loses steps of
 1e-8 m in float32. The interaction arithmetic is only pair differences (r_ab ~ dp), for
 which float32 would suffice; but float32 copies of the neighbour arrays (half the memory
-traffic of the pair loop) ran no faster here (271 vs 258 ms CPU per evaluation of the
+traffic of the pair loop) are no faster (271 vs 258 ms CPU per evaluation of the
 300k-particle 3D dam break): the kernel is bound by candidate tests, square roots and
 divisions, not by bandwidth, so float32 does not pay off and everything is float64.
 """

@@ -8,12 +8,10 @@ thin tube along the axis. An isotropic particle of fixed smoothing length cannot
 the heaving float the mean (streaming) flow and the particles' reordering bring rings from
 r0 = 0.1-0.3 m to r = 0.02-0.1 m and the column on the axis fills with heavy rings (w up to
 5 after 13 s of Case130, dp 0.03 m), each pushing its light neighbours w times harder than
-they push it, until fluid is pressed into the float's bottom there (the failure of the
-Case130 runs at 13.6-14.4 s without this exchange; with it the dp 0.04 m run goes to
-18.75 s, where a cluster of heavy rings on the axis, w = 3-10, still breaks it; the ring
-splitting of :mod:`ringsplit` removes such clusters; rings of unequal weight side by side
-still pressed fluid through the walls near the axis until particle shifting (:mod:`shifting`)
-spread them to the spacing of their areas: see :mod:`axisymmetric`).
+they push it, until fluid is pressed into the float's bottom there. The exchange evens w
+out between neighbours; a cluster of heavy rings it cannot lighten is split by
+:mod:`ringsplit`, and particle shifting (:mod:`shifting`) spreads rings of unequal weight
+to the spacing of their areas (docs/axisymmetric.md).
 
 The exchange diffuses w between fluid neighbours and conserves the total mass exactly (to
 round-off): a pair (a, b) trades ring radius at the rate

@@ -15,11 +15,11 @@ Axisymmetric (r-z) radiation tank (:mod:`axisymmetric`, chosen by :mod:`wec` for
 of revolution heaving in calm water): the meridian r in [0, R] of a cylindrical tank
 whose outer wall (a mirror) stands behind a radial damping zone. Its defaults differ from
 the square tank's because a circular wall focuses what it reflects back onto the float:
-with R = 3.6 m and 0.6 m of damping, Case130's heave came out at 43 % of the linear
-prediction (dp = 0.05 m, 10 s); with R = 7.2 m and 2.4 m of damping (0.6 wavelength at
-0.6 Hz) reflections are gone for twice the particles of the small tank, still ~1/50 of
-the quarter domain's work. No bottom damping: the BEM's finite-depth floor reflects, and a
-damping layer under the float drained the flow there (a void formed at its top edge).
+with R = 3.6 m and 0.6 m of damping, Case130's heave is 43 % of the linear prediction
+(dp = 0.05 m, 10 s); with R = 7.2 m and 2.4 m of damping (0.6 wavelength at 0.6 Hz) the
+reflections are gone for twice the particles of the small tank, still ~1/50 of the quarter
+domain's work. No bottom damping: the BEM's finite-depth floor reflects, and a damping
+layer under the float drains the flow there (a void forms at its top edge).
 
 The still-water level is z = 0 for the weakly compressible fluid at rest: the fluid lattice
 is filled to the uncompressed height H whose hydrostatic compression (Tait,
@@ -48,10 +48,10 @@ SIDE_DAMPING, BOTTOM_DAMPING = 0.60, 0.20  # [m]
 # the study's wave-tank width [m], and the strip [m] that damps the transverse velocity at
 # its side (the mirror plane y = width/2). The float's scattered waves stand between the
 # float and the mirror with their v_y node at the plane, where a strip narrower than a
-# quarter wavelength barely acts: with 0.40 m (the study's periodic-side strip) they came
-# back and Case004's quick-preset force was 359 N against 291 N from the BEM (+23 %, window
-# 7.7-12 s, +2 % over 6.2-8.1 s before they returned); with 1.2 m, a third of the 3.7 m
-# wavelength, 294.3 N (+1.2 %, 7.66-12 s; 297.9 N to 15 s). The incident wave has no v_y and passes.
+# quarter wavelength barely acts: with 0.40 m (the study's periodic-side strip) they come
+# back and Case004's quick-preset force is 359 N against 291 N from the BEM (+23 %, window
+# 7.7-12 s); with 1.2 m, a third of the 3.7 m wavelength, 294.3 N (+1.2 %). The incident
+# wave has no v_y and passes.
 WAVE_WIDTH, TRANSVERSE_DAMPING = 5.23, 1.20
 # axisymmetric radiation tank: (diameter, side damping, bottom damping) [m]; see the module doc
 AXISYMMETRIC_TANK = (14.4, 2.4, 0.0)
