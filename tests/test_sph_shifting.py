@@ -74,22 +74,40 @@ def test_even_lattice_is_not_shifted(axisymmetric):
     assert np.abs(p.pos - before)[:, p.nb:][:, inner | surface].max() < 1e-9
 
 
-@pytest.mark.parametrize("dim, coefh, depth, expected_div, expected_grad, left_alone",
-                         [(2, 1.0, 2, 1.852, 0.060, True), (2, 1.5, 2, 1.589, 0.148, True),
-                          (2, 1.5, 3, 1.909, 0.0269, True), (2, 1.2, 3, 1.980, 0.0022, False),
-                          (3, 1.0, 2, 2.695, 0.109, True), (3, 1.0, 3, 2.986, 0.00215, False),
-                          (3, 1.5 * math.sqrt(2.0 / 3.0), 3, 2.918, 0.0233, True)])
-def test_the_rows_below_the_surface_are_left_alone(dim, coefh, depth, expected_div, expected_grad, left_alone):
+def _row_below_a_flat_surface(dim, h_over_dp, depth):
+    """(div r, |grad C|*dp) of the lattice row ``depth`` rows below a flat free surface
+    (depth 1: the surface row), summed directly over the half-space lattice in units of
+    dp with unit volumes and the 2D/3D Wendland C2 kernel written out here,
+    W = alpha_d (1 - q/2)^4 (2q + 1), grad W = -5 alpha_d/h^2 (1 - q/2)^3 r_vec."""
+    h = h_over_dp
+    reach = int(math.ceil(2 * h)) + 1
+    axis = np.arange(-reach, reach + 1, dtype=float)
+    zs = -0.5 - np.arange(depth + 2 * reach)  # the rows, z = -1/2, -3/2, ... below the surface z = 0
+    grids = np.meshgrid(axis, zs, indexing="ij") if dim == 2 else np.meshgrid(axis, axis, zs, indexing="ij")
+    sites = np.column_stack([g.ravel() for g in grids])
+    d = np.zeros(dim)
+    d[-1] = zs[depth - 1]
+    d = d - sites  # r_ab from every site b to the row's particle a
+    r = np.linalg.norm(d, axis=1)
+    q = r / h
+    near = (r > 0) & (q < 2)
+    alpha = 7 / (4 * math.pi * h**2) if dim == 2 else 21 / (16 * math.pi * h**3)
+    f = -5 * alpha / h**2 * (1 - q[near] / 2) ** 3
+    return -(f * r[near] ** 2).sum(), abs((f * d[near, -1]).sum())
+
+
+@pytest.mark.parametrize("dim, coefh, depth, left_alone",
+                         [(2, 1.0, 2, True), (2, 1.5, 2, True), (2, 1.5, 3, True), (2, 1.2, 3, False),
+                          (3, 1.0, 2, True), (3, 1.0, 3, False), (3, 1.5 * math.sqrt(2.0 / 3.0), 3, True)])
+def test_the_rows_below_the_surface_are_left_alone(dim, coefh, depth, left_alone):
     """The rows below the surface row whose kernel the surface cuts, so grad C points into
-    the fluid there and the shift would lift them into the surface: the second row at
-    h/dp = 1.41 (coefh 1.0: div r 1.85, |grad C| 0.06/dp) and the second and third at the
-    axisymmetric presets' 2.12 (coefh 1.5: 1.59 and 0.15/dp, 1.91 and 0.03/dp) are left
-    alone; the third at 1.70 (coefh 1.2), whose kernel is nearly whole (div r 1.98,
-    |grad C| 0.002/dp), is shifted (the lattice sums of the 2D Wendland kernel, 2 %). In
-    3D the second row at DualSPHysics' 1.73 (coefh 1.0: 2.70, 0.11/dp) is left alone and
-    the third (2.99, 0.002/dp) shifted, as with DualSPHysics' threshold 2.75; at 2.12, the
-    quarter-domain runs beside the axisymmetric ones, the third (2.92, 0.023/dp) is left
-    alone too, which 2.75 did not."""
+    the fluid there and the shift would lift them into the surface, are left alone: the
+    second row at h/dp = 1.41 (coefh 1.0 in 2D), the second and third at the axisymmetric
+    presets' 2.12 (coefh 1.5); in 3D the second at 1.73 (coefh 1.0) and the third at 2.12.
+    The third row at 1.70 in 2D and at 1.73 in 3D, whose kernel is nearly whole (|grad C|
+    about 0.002/dp), is shifted. The runner's div r and grad C of the row match
+    the direct lattice sum of the kernel over the half-space (2 %: the densities of the
+    settled column differ from rho0 by the hydrostatic compression)."""
     sim, _ = _block(coefh=coefh, dim=dim)
     p = sim.particles
     grad, divr = _gradient(sim)
@@ -99,6 +117,7 @@ def test_the_rows_below_the_surface_are_left_alone(dim, coefh, depth, expected_d
     if dim == 3:
         row &= (pos[1] > 2 * h) & (pos[1] < 0.6 - 2 * h)
     assert row.sum() >= 1
+    expected_div, expected_grad = _row_below_a_flat_surface(dim, h / DP, depth)
     assert divr[row] == pytest.approx(expected_div, rel=0.02)
     assert np.abs(grad[2, row]) * DP == pytest.approx(expected_grad, rel=0.02)
     assert (grad[2, row] < 0).all()  # C grows downwards, into the fluid: the shift -grad C is up
