@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from .atomicio import atomic_h5
 from .device import DOF_NAMES
-from .errors import SceneError
+from .errors import SceneError, check_range
 
 FORMAT = "wectool-hydro"
 VERSION = 1
@@ -54,25 +55,32 @@ class HydroData:
     provenance: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        self.omega = np.asarray(self.omega, dtype=float)
         self.dofs = tuple(self.dofs)
-        self.headings = np.atleast_1d(np.asarray(self.headings, dtype=float))
-        nw, nd, nh = len(self.omega), len(self.dofs), len(self.headings)
-        self.added_mass = np.asarray(self.added_mass, dtype=float).reshape(nw, nd, nd)
-        self.radiation_damping = np.asarray(self.radiation_damping, dtype=float).reshape(nw, nd, nd)
-        self.excitation_force = np.asarray(self.excitation_force, dtype=complex).reshape(nw, nh, nd)
-        self.hydrostatic_stiffness = np.asarray(self.hydrostatic_stiffness, dtype=float).reshape(nd, nd)
-        for name in ("froude_krylov_force", "diffraction_force"):
-            v = getattr(self, name)
-            setattr(self, name, None if v is None else np.asarray(v, dtype=complex).reshape(nw, nh, nd))
-        if self.added_mass_inf is None:
-            self.added_mass_inf = np.full((nd, nd), np.nan)
-        self.added_mass_inf = np.asarray(self.added_mass_inf, dtype=float).reshape(nd, nd)
-        if np.any(np.diff(self.omega) <= 0):
-            raise SceneError("hydro.omega", "frequencies must be strictly increasing")
         unknown = [d for d in self.dofs if d not in DOF_NAMES]
         if unknown:
             raise SceneError("hydro.dofs", f"unknown DOFs {unknown}; allowed {list(DOF_NAMES)}")
+        self.omega = _array("omega", self.omega, float, None)
+        if self.omega.ndim != 1 or self.omega.size == 0 or np.any(self.omega <= 0):
+            raise SceneError("hydro.omega", "frequencies must be a non-empty list of values > 0 rad/s")
+        if np.any(np.diff(self.omega) <= 0):
+            raise SceneError("hydro.omega", "frequencies must be strictly increasing")
+        self.headings = np.atleast_1d(_array("headings", self.headings, float, None))
+        nw, nd, nh = len(self.omega), len(self.dofs), len(self.headings)
+        self.added_mass = _array("added_mass", self.added_mass, float, (nw, nd, nd))
+        self.radiation_damping = _array("radiation_damping", self.radiation_damping, float, (nw, nd, nd))
+        self.excitation_force = _array("excitation_force", self.excitation_force, complex, (nw, nh, nd))
+        self.hydrostatic_stiffness = _array("hydrostatic_stiffness", self.hydrostatic_stiffness, float, (nd, nd))
+        for name in ("froude_krylov_force", "diffraction_force"):
+            v = getattr(self, name)
+            setattr(self, name, None if v is None else _array(name, v, complex, (nw, nh, nd)))
+        if self.added_mass_inf is None:
+            self.added_mass_inf = np.full((nd, nd), np.nan)
+        self.added_mass_inf = _array("added_mass_inf", self.added_mass_inf, float, (nd, nd), nan_ok=True)
+        if not float(self.depth) > 0:  # also NaN
+            raise SceneError("hydro.depth", f"{self.depth!r} m; water depth must be > 0 (or inf for deep water)")
+        self.depth = float(self.depth)
+        self.rho = check_range("hydro.rho", self.rho, 0.0, low_open=True)
+        self.g = check_range("hydro.g", self.g, 0.0, low_open=True)
 
     def dof_index(self, dof: str) -> int:
         if dof not in self.dofs:
@@ -146,6 +154,11 @@ class HydroData:
                                    rho, g, scaled}, bem_data/code
 
         Excitation phases follow WEC-Sim's exp(+i*omega*t) convention, as here.
+
+        ``added_mass/inf_freq`` is written only when ``added_mass_inf`` is known for every
+        DOF pair (``wectool.bem.solve`` computes it by default); otherwise the dataset is
+        left out with a warning rather than written as zeros, and WEC-Sim's reader then
+        stops on the missing field instead of running with a wrong infinite-frequency mass.
         """
         nw, nh = len(self.omega), len(self.headings)
         idx = [DOF_NAMES.index(d) for d in self.dofs]
@@ -171,8 +184,13 @@ class HydroData:
         with atomic_h5(path) as f:
             b = f"{body_name}"
             f[f"{b}/hydro_coeffs/added_mass/all"] = am
-            ainf = np.nan_to_num(self.added_mass_inf, nan=0.0)
-            f[f"{b}/hydro_coeffs/added_mass/inf_freq"] = six(ainf) / self.rho
+            if np.all(np.isfinite(self.added_mass_inf)):
+                f[f"{b}/hydro_coeffs/added_mass/inf_freq"] = six(self.added_mass_inf) / self.rho
+            else:
+                missing = [f"{self.dofs[i]}-{self.dofs[j]}" for i, j in np.argwhere(~np.isfinite(self.added_mass_inf))]
+                warnings.warn(f"{path}: the infinite-frequency added mass is unknown for {', '.join(missing)}; "
+                              "added_mass/inf_freq is left out (wectool.bem.solve computes it unless infinite_frequency=False)",
+                              stacklevel=2)
             f[f"{b}/hydro_coeffs/radiation_damping/all"] = bd
             f[f"{b}/hydro_coeffs/linear_restoring_stiffness"] = khs
             parts = {"": self.excitation_force, "froude-krylov/": self.froude_krylov_force,
@@ -199,6 +217,23 @@ class HydroData:
             f[f"{sp}/scaled"] = 0
             f["bem_data/code"] = "wectool"
         return path
+
+
+def _array(name: str, value, dtype, shape, nan_ok: bool = False) -> np.ndarray:
+    """``value`` as an array of ``dtype`` reshaped to ``shape`` (None: as it is), every entry
+    finite (NaN allowed with ``nan_ok``: an unknown value); else SceneError naming the field."""
+    try:
+        a = np.asarray(value, dtype=dtype)
+        a = a if shape is None else a.reshape(shape)
+    except (TypeError, ValueError) as exc:
+        want = "" if shape is None else f" of shape {shape}"
+        raise SceneError(f"hydro.{name}", f"cannot be read as a {np.dtype(dtype).name} array{want} ({exc})") from None
+    bad = np.isinf(a) if nan_ok else ~np.isfinite(a)
+    if np.any(bad):
+        where = np.argwhere(bad)[0].tolist() if a.ndim else []
+        raise SceneError(f"hydro.{name}", f"contains non-finite values ({np.count_nonzero(bad)} of {a.size}, "
+                         f"the first at index {where}: {a[tuple(where)].item()!r})")
+    return a
 
 
 def _json_default(o):
