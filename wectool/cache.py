@@ -20,6 +20,7 @@ import hashlib
 import json
 import math
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -61,7 +62,9 @@ def cached_bem(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), 
     if path.is_file():
         try:
             return HydroData.load(path)
-        except Exception:  # a corrupt cache entry is recomputed
+        except (ValueError, KeyError) as exc:  # SceneError (unreadable HDF5, bad values), missing field, bad JSON
+            warnings.warn(f"BEM cache entry {path} cannot be used ({type(exc).__name__}: {exc}); "
+                          "deleting it and solving again", stacklevel=2)
             path.unlink(missing_ok=True)
     hydro = solve(device, omega, depth=depth, dofs=dofs, headings=headings, **mesh_options)
     folder.mkdir(parents=True, exist_ok=True)
