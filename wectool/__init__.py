@@ -1,7 +1,7 @@
 """wectool: design toolkit for heaving point-absorber wave energy converters.
 
 Conventions (SI units, z up, still water at z = 0, waves in +x, complex amplitudes of
-exp(+i*omega*t)) are those of DESIGN.md.
+exp(+i*omega*t)) are those of docs/design.md.
 """
 
 from .device import Device, Hydrostatics, wavebot

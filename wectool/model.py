@@ -1,6 +1,6 @@
 """Frequency-domain heave model: intrinsic impedance, responses, absorbed power, optimal control.
 
-SI units, z up, complex amplitudes of exp(+i*omega*t) (DESIGN.md). Heave only:
+SI units, z up, complex amplitudes of exp(+i*omega*t) (docs/design.md). Heave only:
 
     Zi(w) = B(w) + b_f(w) + i*(w*(M + A(w)) - K_hs/w),      Zi * v = F_exc + F_pto
 

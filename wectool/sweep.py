@@ -1,6 +1,6 @@
 """Sweeps over the fast model. First part: controller-gain studies on k_pto x b_pto grids.
 
-Frequency domain, PI law F_pto = k z + b v (DESIGN.md). At each component of force
+Frequency domain, PI law F_pto = k z + b v (docs/design.md). At each component of force
 amplitude |F_n| (regular wave: one; sea state: |X|^2 S dw weights on n frequencies)
 
     P(k, b) = sum_n (-b) * w2f_n / ((R_n - b)^2 + (X_n + k/w_n)^2),   Zi_n = R_n + i X_n

@@ -1,6 +1,6 @@
 """Cummins time-domain heave model: radiation impulse response, state-space fit, solver.
 
-SI units, z up, still water at z = 0. The equation (DESIGN.md):
+SI units, z up, still water at z = 0. The equation (docs/design.md):
 
     (M + A_inf) z'' + int_0^t K(t - tau) z'(tau) dtau + F_hs(z) = F_exc + F_ext + F_pto + F_visc
 
