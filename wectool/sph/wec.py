@@ -73,9 +73,9 @@ PRESETS = {
 # axisymmetric (docs/axisymmetric.md): h/dp = 2.12 (coefh 1.5); at DualSPHysics' 2D 1.41
 # the particle lattice is stiff below dp (the float pushed down dp/2 slowly feels 13 % more
 # than rho*g*A_wp*dz; tests/test_sph_axisymmetric.py). The price is a slow upward drift of
-# a free float (1.2 mm by 23 s of Case130 at 100 N). Runs longer than 30 s (Case063's 100 s multisine) take dp
-# 0.05 m. Particle shifting (A = 2, DualSPHysics' coefficient) keeps unequal rings near the
-# axis from pressing fluid through the walls. Walls free-slip (visco_bound 0, see physics):
+# a free float (1.2 mm by 23 s of Case130 at 100 N). Runs longer than 30 s (Case063's 100 s
+# multisine) take dp 0.05 m. Particle shifting (A = 2, DualSPHysics' coefficient) keeps
+# unequal rings near the axis from pressing fluid through the walls. Walls free-slip (visco_bound 0, see physics):
 # the artificial viscosity's Stokes layer on the hull damps a small-amplitude float (Case130
 # scaled to 100 N: 13.5 mm of heave with it, 14.0 mm free slip, 14.4 mm linear).
 AXISYMMETRIC_PRESETS = {
