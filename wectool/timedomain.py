@@ -211,7 +211,7 @@ _FIT_CACHE: dict = {}
 
 
 def fit_radiation(hydro, tol: float = 0.02, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
-    """:func:`fit_radiation_uncached` memoised on the heave data (a few fits per session)."""
+    """:func:`fit_radiation_uncached` memoised on the heave data (a few fits per process)."""
     import hashlib
 
     a, b, _, _ = hydro.heave()
@@ -300,7 +300,7 @@ def _real_modal_form(q, p, n):
     b[0] = 1.0
     c = np.asarray(p, float)[-n:]
     lam, vec = np.linalg.eig(a)
-    cols, i = [], 0
+    cols = []
     for k in np.argsort(-np.abs(lam.imag), kind="stable"):
         if lam[k].imag > 1e-12 * max(1.0, abs(lam[k])):
             cols += [vec[:, k].real, vec[:, k].imag]

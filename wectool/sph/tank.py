@@ -299,7 +299,7 @@ def damping_hooks(settings: Settings, length: float, z_floor: float, side: float
 
     A side zone damps only the velocity normal to its side (the radiated waves' horizontal
     orbital velocity, which carries their energy flux): damping the vertical velocity too
-    in a zone that ends on the floor turned the hydrostatic settling of the fluid into a
+    in a zone that ends on the floor turns the hydrostatic settling of the fluid into a
     jet along the floor at the zone's edge (0.07 m/s after 0.9 s of still water at dp =
     0.05 m; 0.004 m/s with the normal component only)."""
     zones = []
