@@ -28,15 +28,6 @@ class Hydrostatics:
     stiffness: float  # heave stiffness rho*g*A_wp [N/m]
     displaced_mass: float  # rho*V [kg]
 
-    def as_dict(self) -> dict:
-        return {
-            "volume": self.volume,
-            "waterplane_area": self.waterplane_area,
-            "center_of_buoyancy": self.center_of_buoyancy.tolist(),
-            "stiffness": self.stiffness,
-            "displaced_mass": self.displaced_mass,
-        }
-
 
 @dataclass(frozen=True)
 class Device:

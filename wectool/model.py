@@ -52,7 +52,7 @@ class HeaveCoefficients:
             raise SceneError("interpolation", f"{interpolation!r}; allowed 'cubic' or 'linear'")
         a, b, x, k = hydro.heave()
         self.omega_data = hydro.omega
-        self.a_data, self.b_data, self.x_data = a, b, x
+        self.b_data = b
         self.stiffness = float(k)
         self.hydro = hydro
         self.interpolation = interpolation
@@ -289,10 +289,6 @@ class FrequencyModel:
         return bool(np.all(self.poles(pto).real < 0))
 
     # --- optimal control -----------------------------------------------------------------
-    def optimal_pto_impedance(self, omega):
-        """Complex-conjugate optimum Z_pto = conj(Zi) (no drag) [N s/m]."""
-        return np.conj(self.impedance(omega))
-
     def optimal_gains(self, height: float, period: float):
         """Best PI gains (k_pto, b_pto) and power [W] for a regular wave.
 

@@ -24,9 +24,6 @@ class Row:
     amplitude_error: float  # |A - A_ref| / A_ref of the heave amplitude
     one_minus_d1: float  # 1 - Willmott's d1 of heave against the reference
 
-    def as_tuple(self):
-        return (self.method, self.setting, self.runtime, self.amplitude_error, self.one_minus_d1)
-
 
 def heave_errors(t, z, t_ref, z_ref, frequency):
     """(amplitude error, 1 - d1) of heave z(t) against z_ref(t_ref) at ``frequency`` [Hz]."""

@@ -32,4 +32,4 @@ def run(case: Case, settings: Settings, t_end: float, **kwargs) -> Simulation:
 
 __all__ = ["Settings", "Case", "Simulation", "run", "Box", "Cylinder", "Mesh", "fluid_fill",
            "solid_layers", "tank", "layers_for", "lattice", "Periodic", "Symmetry", "Probe",
-           "PrescribedMotion", "Particles", "WEC_COEFH", "DAMBREAK_COEFH"]
+           "PrescribedMotion", "Particles", "WEC_COEFH", "DAMBREAK_COEFH", "tanks"]

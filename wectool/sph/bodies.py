@@ -46,8 +46,6 @@ from ..errors import SceneError
 from ..hull import AxisymmetricHull, MeshHull
 from .generator import solid_layers
 
-MOTIONS = ("free", "fixed", "prescribed")
-
 
 # --- the hull as a particle-generator shape ---------------------------------------------
 

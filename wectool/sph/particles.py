@@ -23,8 +23,6 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-FLUID = 0
-
 
 @njit(cache=True, parallel=True)
 def take_columns(a, perm):
