@@ -61,8 +61,9 @@ def _flume_sim(threads=None):
     return f.simulation()
 
 
-@pytest.mark.parametrize("threads, steps", [(1, 300), (2, 60)])  # 2 threads: short (slow on shared cores)
-def test_restored_run_is_bit_identical(tmp_path, threads, steps):
+@pytest.mark.parametrize("threads", [1, 2])
+def test_restored_run_is_bit_identical(tmp_path, threads):
+    steps = 400  # saved at step 200: the piston's active absorption acts from step 181
     whole = _flume_sim(threads)
     for _ in range(steps):
         whole.step()
@@ -80,7 +81,7 @@ def test_restored_run_is_bit_identical(tmp_path, threads, steps):
     assert second.t == whole.t and second.dt_first == whole.dt_first
     a, b = whole.hooks[0], second.hooks[0]
     assert b.x_corr == a.x_corr and b.err_mean == a.err_mean
-    assert a.x_corr != 0.0 or threads == 2  # after 300 steps the absorption is acting
+    assert first.hooks[0].x_corr != 0.0  # the absorption state is part of what is restored
     assert b.history == a.history
 
 
@@ -143,7 +144,7 @@ def _start_and_signal(tmp_path, out, sig, after_t: float):
     """Start a run, send ``sig`` once a checkpoint past ``after_t`` exists, wait for it."""
     proc = subprocess.Popen(_wectool(tmp_path, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     ckpt = tmp_path / out / "tiny_sph.checkpoint.h5"
-    deadline = time.monotonic() + 600  # generous: a loaded machine compiles and runs slowly
+    deadline = time.monotonic() + 600  # includes numba compilation in the child process
     ready = False
     while not ready and proc.poll() is None and time.monotonic() < deadline:
         try:
