@@ -1,6 +1,6 @@
 """The hybrid loop on real SPH runs: a correction fitted to SPH forced-radiation runs moves
 the fast model toward SPH on runs it was not fitted to (slow: three axisymmetric Case130
-runs and the 3D Case149 wave-tank run at the quick preset, ~1 h on the 2-core machine)."""
+runs and the 3D Case149 wave-tank run at the quick preset)."""
 
 from __future__ import annotations
 
@@ -83,18 +83,11 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     figures (0.02 m, 160 N), and the Case130 correction raising d1 of z and v between the
     fast model and SPH over the comparison window (after the wave front has arrived). The
     published figures are a sanity bound here (30 %): the quick preset's 0.11 m wave is 1.1 dp
-    high, the study's run is at dp = 0.02 m. Measured with the float ballasted to its design
-    draft (sph.trim: -199 N, its particle hull carries 2.4 % more than its weight at dp = 0.1
-    m; 12 s run, window 7.85-12.0 s): heave 0.0231 m (+15 %), mean +0.1 mm, actuator force 181
-    N (+13 %); d1 z 0.836 -> 0.882, v 0.832 -> 0.881 with the correction fitted at h/dp 1.41,
-    0.836 -> 0.864 and 0.832 -> 0.862 with the smaller one of h/dp 2.12 and the 2D surface
-    threshold of shifting (Case130 800 N: d1_z 0.918 -> 0.981, b_f 311 N s/m; at dp 0.0489 m,
-    the r-z runs with viscous walls, 0.916 -> 0.944, b_f 187 N s/m). With the presets'
-    free-slip r-z walls, which take that wall damping out of the SPH runs and so out of the
-    correction: Case130 800 N 0.942 -> 0.970, b_f 111 N s/m, Cd 0.186; Case149 d1 z 0.836 ->
-    0.849, v 0.832 -> 0.846 (both tests 81 min, one thread beside another run). Before the trim
-    the float rose to a mean +8.7 mm and raw z went the other way (0.776 -> 0.747; about its
-    mean 0.843 -> 0.890)."""
+    high, the study's run is at dp = 0.02 m. The float is ballasted to its design draft
+    (sph.trim; its particle hull carries 2.4 % more than its weight at dp = 0.1 m). The SPH
+    float heaves 0.0231 m (+15 %) and its actuator force is 181 N (+13 %); the correction
+    fitted to the free-slip r-z Case130 runs raises d1 of z from 0.836 to 0.849 and of v
+    from 0.832 to 0.846."""
     corr, _ = correction
     scene = load_scene(ROOT / "examples" / "case149_closed_loop.toml")
     hydro = scene_hydro(scene)

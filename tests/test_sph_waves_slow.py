@@ -2,21 +2,12 @@
 active absorption of a wave reflected back to the paddle.
 
 The flume resolution comes from WECTOOL_FLUME_DP [m] (default 0.04; the study used 0.01 in
-2D and 0.02 in 3D): on the shared 2-core machine a flume run costs about
-(fluid area / dp^2) * (t_end / dt) particle-steps at 0.2-0.5 million per second (one
-thread, Verlet, load 6-13).
-
-Measured (two-probe incident height one wavelength from the paddle, dp in m):
-  H = 0.09, T = 1.54: dp 0.067 -> 0.0849 (-5.7 %), 0.050 -> 0.0856 (-4.8 %),
-                      0.045 -> 0.0854 (-5.1 %) over t = 6.1-10.7 s; Kr 0.6-1.6 %;
-                      without AWAS at dp 0.050: 0.0834 (-7.3 %; AWAS corrects generation too)
-  H = 0.11, T = 1.58: dp 0.050 -> 0.1041 (-5.4 %), Kr 1.1 % (this test, 2005 s wall,
-                      fails the 5 % height check); dp 0.045 -> 0.1046 (-4.9 %) at 6.2-10.9 s
-  H = 0.09, T = 1.54 at the default dp 0.040 (this test, t_end 18.3 s, 12976 particles,
-                      60055 steps, 879 s wall at load 1-5): 0.0867 (-3.7 %), Kr 1.5 %: passes.
-  H = 0.11, T = 1.58 at the default dp 0.040 (this test, t_end 18.7 s, 13437 particles,
-                      61385 steps, 536 s wall at load ~2): 0.1051 (-4.5 %), Kr 1.4 %: passes.
-The deficit shrinks slowly with dp (H/dp = 1.4-2.25).
+2D and 0.02 in 3D); a run costs about (fluid area/dp^2)*(t_end/dt) particle-steps, and
+prints its count and rate. At the default dp the incident height one wavelength from the
+paddle (two-probe separation) is 3.7 % under the target for H = 0.09 m, T = 1.54 s and
+4.5 % under for H = 0.11 m, T = 1.58 s, with 1.4-1.5 % reflection; the deficit is the
+discretisation's (H/dp = 2.25-2.75) and shrinks slowly with dp: at dp 0.05 m the 0.11 m
+wave is 5.4 % low and fails the 5 % bound.
 """
 
 from __future__ import annotations
@@ -42,8 +33,8 @@ FLUME_DP = float(os.environ.get("WECTOOL_FLUME_DP", "0.04"))
 
 @pytest.fixture
 def threads():
-    """WECTOOL_SPH_THREADS (default 1: on a loaded machine the OpenMP launch overhead
-    dominates small 2D cases)."""
+    """WECTOOL_SPH_THREADS (default 1: for small 2D cases the parallel launch overhead
+    outweighs the gain)."""
     n = numba.get_num_threads()
     numba.set_num_threads(min(n, int(os.environ.get("WECTOOL_SPH_THREADS", "1"))))
     yield
@@ -101,8 +92,8 @@ def test_awas_absorbs_wave_reflected_to_paddle(threads):
     """A pulse goes to the wall and back: without absorption the paddle reflects it
     again, with AWAS it is absorbed. Paddle reflection coefficient: rms of the +x wave
     in the third passage at the probe over the rms of the -x wave in the second (the
-    directions separated with the velocity probe, so dispersive tails do not count).
-    Measured at dp = 0.025 m: 0.85 without AWAS, 0.14 with (about 200 s CPU per run)."""
+    directions separated with the velocity probe, so dispersive tails do not count). At
+    dp = 0.025 m the paddle reflects 0.85 of it without AWAS and 0.14 with it."""
     kr = {}
     for absorb in (False, True):
         rec, wp, depth = _pulse_run(absorb)

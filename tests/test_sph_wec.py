@@ -57,10 +57,10 @@ def test_deep_water_wave_tank_is_refused_clearly(tmp_path):
 
 
 def test_example_scenes_validate():
-    """Both radiation scenes validate on the quick preset; the 100 s multisine gets the
-    coarser dp that fits it into 15 min (0.05 m, rounded to 0.88/18 m so the WaveBot's
-    waterline radius is a cell face), the 26 s Case130 keeps 0.04 m (0.88/22). Both run with
-    particle shifting (A = 2, DualSPHysics' coefficient); the 3D tank without."""
+    """Both radiation scenes validate on the quick preset; the 100 s multisine (longer than
+    the preset's long_run) gets its coarser dp (0.05 m, rounded to 0.88/18 m so the
+    WaveBot's waterline radius is a cell face), the 26 s Case130 keeps 0.04 m (0.88/22).
+    Both run with particle shifting (A = 2, DualSPHysics' coefficient); the 3D tank without."""
     dps = {}
     for name in ("case130_radiation.toml", "case063_multisine.toml"):
         opts = options(wectool.load_scene(EXAMPLES / name))
@@ -116,17 +116,9 @@ def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro, mode
 @pytest.mark.slow
 def test_case130_quick_against_linear_model(tmp_path):
     """Case130 (800 N, 0.60 Hz forced heave) at the quick preset, its whole 26 s, against the
-    Cummins model with BEM coefficients (the study: d1 = 0.96 for z and v against experiment
-    at dp = 3 cm)."""
+    Cummins model with BEM coefficients: d1 of z and v > 0.92 (the study: d1 = 0.96 for z
+    and v against experiment at dp = 3 cm; this preset gives 0.95)."""
     scene = wectool.load_scene(EXAMPLES / "case130_radiation.toml")
-    # measured at this preset: fluid density left [0.8, 1.2] rho0 at t = 9.29 s (2026-12-14), at
-    # 14.4 s after the near-axis divergence fix, 18.75 s with the ring-mass exchange, and with the
-    # ring splitting once the whole 26 s (d1_z 0.902) and once, after the pair lists changed the
-    # round-off, 18.46 s; with the float ballasted, on both cores, 25.8 s (d1_z 0.896; fluid
-    # pressed through the walls near the axis, see wectool.sph.axisymmetric); with particle
-    # shifting the whole 26 s (one thread: d1_z 0.889, d1_v 0.889); at h/dp 2.12 (coefh 1.5, the
-    # lattice no longer stiff below dp) one thread: d1_z 0.939, d1_v 0.955, heave 0.109 of 0.115 m;
-    # with the 2D free-surface threshold of shifting d1_z 0.951, d1_v 0.953, heave 0.107 m
     h5, _ = run_scene(scene, tmp_path, progress=False)
     s = read_series(h5)
     attrs = s["attrs"]
@@ -142,10 +134,10 @@ def test_case130_quick_against_linear_model(tmp_path):
 def test_case004_quick_force_against_bem_excitation(tmp_path):
     """Case004 (float held fixed in regular waves H = 0.09 m, T = 1.54 s) in the 3D wave
     tank at the quick preset: the vertical wave force's first harmonic within 15 % of the
-    BEM excitation force (the study: d1 = 0.89 against experiment at dp = 3 cm). Measured
-    with the 1.2 m transverse damping strip (59,840 particles, comparison window 7.66-12 s):
-    294.3 N vs BEM 290.8 N (+1.2 %), d1 0.82 (7.66-15 s: 297.9 N, +2.4 %); with the former
-    0.4 m strip 359 N (+23 %, the float's scattered waves back from the side mirror plane)."""
+    BEM excitation force (the study: d1 = 0.89 against experiment at dp = 3 cm). The tank's
+    1.2 m transverse damping strip keeps the float's scattered waves from coming back off the
+    side mirror plane: over 7.66-12 s the force is 294 N against the BEM's 291 N (+1.2 %),
+    where a 0.4 m strip gives +23 %."""
     scene = wectool.load_scene(EXAMPLES / "case004_fixed.toml")
     h5, _ = run_scene(scene, tmp_path, progress=False)
     attrs = read_series(h5)["attrs"]

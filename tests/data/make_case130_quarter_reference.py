@@ -1,8 +1,8 @@
 """Writes case130_quarter_3d_n<n>.csv, a 3D quarter-domain reference of the axisymmetric
 tests: Case130 in their tank (tests/test_sph_axisymmetric.py: _case130_series) at dp =
 0.88/n (n cells per float radius), with the 3D Settings that match the axisymmetric
-presets (_quarter_settings), for 4.05 s. n = 12 (0.0733 m): 250,040 particles, 2 h 15 min
-on 2 cores (25 min of it settling); n = 11 (0.08 m): 194,688 particles, 1 h 29 min.
+presets (_quarter_settings), for 4.05 s. Stored: n = 12 (0.0733 m, 250,040 particles) and
+n = 11 (0.08 m, 194,688 particles); each takes hours of CPU time.
 
     python tests/data/make_case130_quarter_reference.py [n] [duration]
 """
