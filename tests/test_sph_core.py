@@ -81,7 +81,6 @@ def test_mdbc_reproduces_linear_density(dim):
     np.testing.assert_allclose(p.rho[b][near], want[near], rtol=0, atol=1e-6)
 
 
-
 def _all_pairs_rates(p, s, c0):
     """Accelerations (no gravity), continuity rates and fluid-neighbour counts by the
     formulas of :mod:`physics`, every pair of particles evaluated directly (numpy)."""
@@ -128,6 +127,7 @@ def test_pair_symmetric_interactions_match_all_pairs(threads):
     np.testing.assert_allclose(sim.drho, drho, rtol=0, atol=1e-9 * np.abs(drho).max())
     assert np.array_equal(sim.nfluid, nfluid)
 
+
 def test_time_series_and_snapshots(tmp_path):
     case, s = tank_case(2, 0.04, 0.4, 0.2)
     probes = [sph.Probe("p", "pressure", (0.2, 0, 0.05)), sph.Probe("eta", "elevation", (0.2, 0, 0)),
@@ -138,7 +138,11 @@ def test_time_series_and_snapshots(tmp_path):
     with h5py.File(tmp_path / "ts.h5") as f:
         assert f["time"].shape[0] == f["p"].shape[0] >= 5
         assert f["u"].shape[1] == 3 and f["force/tank"].shape[1] == 3
-        assert np.all(np.isfinite(f["p"][:])) and abs(f["eta"][-1, 0] - 0.2) < 0.02
+        # still water: hydrostatic pressure 0.15 m down (5 %: the pressure noise of the
+        # unsettled lattice), the level at 0.2 m, no flow (1 % of sqrt(g*depth))
+        assert f["p"][:, 0].mean() == pytest.approx(1000 * 9.81 * (0.2 - 0.05), rel=0.05)
+        assert abs(f["eta"][-1, 0] - 0.2) < 0.02
+        assert np.abs(f["u"][:]).max() < 0.01 * math.sqrt(9.81 * 0.2)
         # the floor carries the water's weight
         assert f["force/tank"][-1, 2] == pytest.approx(-1000 * 9.81 * 0.4 * 0.2, rel=0.03)
     with h5py.File(tmp_path / "snap.h5") as f:
