@@ -27,8 +27,8 @@ def harmonic_fit(t, x, frequency: float) -> complex:
 
     ``abs(X)`` is the amplitude, ``np.angle(X)`` the phase [rad] of the record at ``frequency`` [Hz].
     The fit has three unknowns (mean, cosine, sine), so it needs at least three samples at
-    distinct times; and the samples must cover at least one period (span plus one sample
-    interval >= 1/frequency): over less, the mean and the harmonic are not separable from
+    distinct times; and the samples must cover at least one period (span plus the longest
+    sample interval >= 1/frequency): over less, the mean and the harmonic are not separable from
     the record and the amplitude is whatever the window happens to hold. Raises SceneError
     otherwise, and on non-finite samples.
     """
@@ -39,10 +39,10 @@ def harmonic_fit(t, x, frequency: float) -> complex:
         raise SceneError("records", f"t and x must be 1-D arrays of one length (got {t.shape}, {x.shape})")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
         raise SceneError("records", "the record contains non-finite times or samples")
-    n = len(np.unique(t))
-    if n < 3:
-        raise SceneError("records", f"{n} distinct sample times; a fit of mean + cos + sin needs at least 3")
-    covered = np.ptp(t) * n / (n - 1)  # span plus one mean sample interval
+    times = np.unique(t)
+    if len(times) < 3:
+        raise SceneError("records", f"{len(times)} distinct sample times; a fit of mean + cos + sin needs at least 3")
+    covered = np.ptp(times) + np.max(np.diff(times))  # span plus one sample interval
     if covered < (1.0 - 1e-6) / frequency:
         raise SceneError("records", f"the samples cover {covered:.4g} s, less than one period ({1.0 / frequency:.4g} s) "
                          f"at {frequency:g} Hz; give a longer record")
