@@ -4,7 +4,11 @@ resource guard before an SPH run, dp against the float and the waves, atomic out
 from __future__ import annotations
 
 import math
+import os
+import sys
+from pathlib import Path
 
+import h5py
 import numba
 import numpy as np
 import pytest
@@ -97,9 +101,24 @@ def _scene(sph=None, waves=None, **run):
     return scene_from_dict(raw)
 
 
-def test_available_memory_reads_the_system():
+@pytest.mark.skipif(not Path("/proc/meminfo").is_file(), reason="reads Linux's /proc/meminfo")
+def test_available_memory_reads_the_system(monkeypatch):
+    """MemAvailable of /proc/meminfo (within 5 %: other processes allocate meanwhile), with or
+    without psutil; None and a warning that the guard is off where neither can tell."""
+    meminfo = dict(line.split(":", 1) for line in Path("/proc/meminfo").read_text().splitlines())
+    expected = float(meminfo["MemAvailable"].split()[0]) * 1024.0
+    total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     avail = wec.available_memory()
-    assert avail is None or 1e7 < avail < 1e15
+    assert 0 < avail <= total and avail == pytest.approx(expected, rel=0.05)
+    monkeypatch.setitem(sys.modules, "psutil", None)  # import psutil raises ImportError
+    assert wec.available_memory() == pytest.approx(expected, rel=0.05)
+
+    def unreadable(self, *args, **kwargs):
+        raise OSError("no access")
+
+    monkeypatch.setattr(Path, "read_text", unreadable)
+    with pytest.warns(UserWarning, match="the memory guard of SPH runs is off"):
+        assert wec.available_memory() is None
 
 
 def test_particle_estimate_from_a_coarse_tank():
@@ -138,8 +157,15 @@ def test_memory_guard_can_be_overridden(tmp_path, monkeypatch, how, analytic_wav
                                 force=how == "force")
     finally:
         numba.set_num_threads(before)
-    assert h5.is_file() and png.is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["g_sph.h5", "g_sph.png"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with h5py.File(h5, "r") as f:  # the run went to its end, driven by 800 cos(2 pi 0.6 t) from rest
+        t, z = f["time"][()], f["body/body/position"][:, 2]
+        v, force = f["body/body/velocity"][:, 2], f["body/body/pto_force"][:, 0]
+    assert t[0] == 0.0 and t[-1] >= 0.03 and z[0] == 0.0 and v[0] == 0.0
+    np.testing.assert_allclose(force, 800.0 * np.cos(2 * np.pi * 0.6 * t), rtol=1e-9)
+    z_trapezoid = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+    np.testing.assert_allclose(z[1:], z_trapezoid[1:], rtol=0.05)  # heave is the integral of velocity
 
 
 @pytest.mark.parametrize("table, waves, words", [
