@@ -1,16 +1,21 @@
 """Vectorised gain studies: Routh verdict against eigenvalues, power against the model,
 the grid optimum against the complex-conjugate one, files and the CLI."""
 
+import json
 import math
 
 import h5py
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
+from conftest import A_INF, analytic_k
+from wectool import wavebot
 from wectool.cli import main
 from wectool.control import PIController
 from wectool.model import FrequencyModel
 from wectool.sweep import gain_power, gain_study_regular, gain_study_sea, routh_stable, stability_grid
+from wectool.waves import group_velocity, wavenumber
 
 
 @pytest.fixture(scope="module")
@@ -79,12 +84,33 @@ def test_study_file_and_cli(tmp_path, model, analytic_wavebot_hydro):
                      '[waves]\ntype = "regular"\nheight = 0.11\nperiod = 1.58\n[tank]\ndepth = 2.0\n'
                      '[run]\nduration = 20.0\ndt = 0.01\n')
     out = tmp_path / "out"
-    assert main(["gains", str(scene), "--hydro", str(hydro), "--out", str(out), "--nk", "51", "--nb", "41"]) == 0
+    assert main(["gains", str(scene), "--hydro", str(hydro), "--out", str(out)]) == 0  # 201 x 201 grid
     assert main(["run", str(scene), "--hydro", str(hydro), "--out", str(out)]) == 0
     scene.write_text(scene.read_text().replace('"frequency"', '"cummins"'))
     assert main(["run", str(scene), "--hydro", str(hydro), "--out", str(out)]) == 0
-    for name in ("c149_gains.h5", "c149_gains.png", "c149_frequency.h5", "c149_frequency.png",
-                 "c149_cummins.h5", "c149_cummins.png"):
-        assert (out / name).stat().st_size > 0
+    for name in ("c149_gains.png", "c149_frequency.png", "c149_cummins.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    # the exact coefficients of the test hydro at T = 1.58 s
+    dev, w = wavebot(), 2 * np.pi / 1.58
+    kr = analytic_k(w)
+    a, b, kw = A_INF + kr.imag / w, kr.real, wavenumber(w)
+    x = np.sqrt(4 * dev.rho * dev.g * group_velocity(w) * b / kw) * np.exp(-0.2j * kw)
+    k_hs = dev.hydrostatics().stiffness
+    # grid optimum: complex-conjugate control k = K - w^2 (M + A), b = -B, P = J/k (Haskind)
+    with h5py.File(out / "c149_gains.h5") as f:
+        k_grid, b_grid = f["k_pto"][()], f["b_pto"][()]
+        kb, bb, pb = json.loads(f.attrs["best"])
+    p_opt = dev.rho * dev.g * group_velocity(w) * 0.055**2 / (2 * kw)
+    assert abs(kb - (k_hs - w**2 * (dev.mass + a))) <= k_grid[1] - k_grid[0]
+    assert abs(bb + b) <= b_grid[1] - b_grid[0]
+    assert 0.99 * p_opt < pb <= p_opt
+    # Case149 response: the single-DOF equation of motion with the exact coefficients
+    z_exact = 0.055 * x / (k_hs - 3527.0 - w**2 * (dev.mass + a) + 1j * w * (b + 1754.0))
+    with h5py.File(out / "c149_frequency.h5") as f:
+        assert abs(f["response/z"][0] - z_exact) < 1e-3 * abs(z_exact)
+        f_r = f.attrs["resonance_hz"]
+    reactance = lambda om: om * (dev.mass + A_INF + analytic_k(om).imag / om) - k_hs / om  # noqa: E731
+    assert f_r == pytest.approx(brentq(reactance, 2 * np.pi * 0.3, 2 * np.pi * 1.0) / (2 * np.pi), rel=1e-6)
+    # Cummins (radiation state-space fit) in the steady state: the frequency-domain amplitude
     with h5py.File(out / "c149_cummins.h5") as f:
-        assert math.isclose(np.max(np.abs(f["z"][()][-300:])), 0.0234, rel_tol=0.02)
+        assert math.isclose(np.max(np.abs(f["z"][()][-300:])), abs(z_exact), rel_tol=0.02)
