@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from conftest import A_INF, analytic_k
 from wectool.model import Correction
 from wectool.validity import validity_map
 
@@ -27,16 +28,33 @@ def test_large_motion_with_drag_departs_and_the_correction_helps(vmap):
     assert vmap.err_corrected[1, j] < 0.5 * vmap.err_linear[1, j]
 
 
-def test_sph_is_unreliable_below_dp(vmap, tmp_path):
+def test_sph_is_unreliable_below_dp(vmap):
     assert np.all(vmap.sph_unreliable[0]) and not np.any(vmap.sph_unreliable[1])
+
+
+def test_saved_map_and_figure(vmap, tmp_path, wavebot_device):
+    """The file holds the map: at 1 N the reference heave is linear theory's |F/(i w Zi)| with
+    the exact coefficients and the linear model's departure is ~0; at 3000 N near resonance the
+    drag makes the response sublinear. The figure is a PNG with something drawn on it."""
+    import h5py
+    import matplotlib.image
+
     from wectool import plots
 
-    png = plots.validity_map(vmap, tmp_path / "v.png", "test")
-    assert png.stat().st_size > 10_000
-    import h5py
-
     with h5py.File(vmap.save(tmp_path / "v.h5"), "r") as f:
-        assert f.attrs["dp"] == 0.02 and f["err_linear"].shape == (2, 3)
+        assert f.attrs["dp"] == 0.02 and f.attrs["threshold"] == vmap.threshold
+        amplitude, frequency = f["amplitude"][()], f["frequency"][()]
+        z_ref, err_linear = f["z_ref"][()], f["err_linear"][()]
+    assert np.array_equal(amplitude, [1.0, 3000.0]) and np.array_equal(frequency, [0.45, 0.62, 0.8])
+    w = 2 * np.pi * frequency
+    k = analytic_k(w)
+    zi = k.real + 1j * (w * (wavebot_device.mass + A_INF + k.imag / w) - wavebot_device.hydrostatics().stiffness / w)
+    np.testing.assert_allclose(z_ref[0], np.abs(1.0 / (1j * w * zi)), rtol=0.01)
+    assert np.all(err_linear[0] < 0.01)
+    assert z_ref[1, 1] < 0.5 * 3000.0 * z_ref[0, 1]  # near resonance, where drag is a large share of the damping
+    png = plots.validity_map(vmap, tmp_path / "v.png", "test")
+    image = matplotlib.image.imread(png)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and image.ndim == 3 and np.std(image[..., :3]) > 0.05
 
 
 def test_linear_range_is_the_vertical_wall():
