@@ -58,7 +58,7 @@ def test_wavelength_rejects_bad_periods(period):
 @pytest.mark.parametrize("omega", [0.0, NAN, -1.0])
 def test_group_velocity_needs_a_positive_frequency(omega):
     """At omega = 0 the deep-water Cg = g/(2 omega) is infinite and the finite-depth formula
-    is 0/0: both were NaN."""
+    is 0/0: no number to return."""
     with pytest.raises(SceneError, match=r"^omega: .*finite number > 0"):
         group_velocity(omega, 1.0)
     # close to the edge, the shallow-water limit sqrt(g h)
@@ -76,7 +76,7 @@ def test_jonswap_rejects_non_finite_frequencies_and_is_zero_at_zero():
                                        ("waves.phase", {"phase": NAN}), ("g", {"g": 0.0})])
 def test_regular_wave_rejects_bad_fields(field, kw):
     with pytest.raises(SceneError, match=rf"^{field}: "):
-        RegularWave(0.0, 1.5, **kw)  # H = 0 skips the steepness check, which used to catch depth
+        RegularWave(0.0, 1.5, **kw)  # H = 0: no steepness check, the fields alone must be checked
 
 
 @pytest.mark.parametrize("field, kw", [("waves.tp", {"tp": 0.0}), ("waves.hs", {"hs": NAN}),
@@ -141,8 +141,8 @@ CV = describing_factor(np.array([0.05, 0.15, 0.3]))
 
 @pytest.mark.parametrize("name", ["omega", "delta_re", "v_factor"])
 def test_fit_correction_rejects_non_finite_input(name):
-    """A NaN velocity factor made the amplitude spread NaN, so Cd was set to 0 with the note
-    'one velocity amplitude only'."""
+    """A NaN anywhere would make the amplitude spread NaN and pass for 'one amplitude only'
+    (Cd = 0): each array is checked and named."""
     args = {"omega": OMEGA.copy(), "delta_re": np.array([150.0, 160.0, 170.0]), "v_factor": CV.copy()}
     args[name][1] = NAN
     with pytest.raises(SceneError, match=rf"^correction\.{name}: contains non-finite values at indices \[1\]"):
@@ -210,8 +210,8 @@ def test_hydrodata_rejects_bad_scalars_and_shapes(kw, field):
 
 
 def test_to_bemio_leaves_out_an_unknown_infinite_frequency_added_mass(tmp_path):
-    """A_inf unknown: no inf_freq dataset (it was written as zeros) and a warning; known:
-    written as A_inf/rho at the heave entry of the 6x6 matrix."""
+    """A_inf unknown: no inf_freq dataset (zeros would pass for a real value) and a warning;
+    known: written as A_inf/rho at the heave entry of the 6x6 matrix."""
     with pytest.warns(UserWarning, match="infinite-frequency added mass is unknown for heave-heave"):
         path = HydroData(**_hydro_kw()).to_bemio(tmp_path / "unknown.h5")
     with h5py.File(path, "r") as f:
