@@ -80,7 +80,7 @@ def _row_below_a_flat_surface(dim, h_over_dp, depth):
     dp with unit volumes and the 2D/3D Wendland C2 kernel written out here,
     W = alpha_d (1 - q/2)^4 (2q + 1), grad W = -5 alpha_d/h^2 (1 - q/2)^3 r_vec."""
     h = h_over_dp
-    reach = int(math.ceil(2 * h)) + 1
+    reach = math.ceil(2 * h) + 1
     axis = np.arange(-reach, reach + 1, dtype=float)
     zs = -0.5 - np.arange(depth + 2 * reach)  # the rows, z = -1/2, -3/2, ... below the surface z = 0
     grids = np.meshgrid(axis, zs, indexing="ij") if dim == 2 else np.meshgrid(axis, axis, zs, indexing="ij")
