@@ -76,9 +76,9 @@ def test_archimedes(still_run):
 
 
 def test_ring_mass_conserved(still_run):
-    """The total ring mass is conserved to round-off (the ring-mass exchange trades r0
-    between neighbours in equal and opposite amounts; sums in another order differ in the
-    last bits: 3e-16 relative measured once shifting moved the rings)."""
+    """The total ring mass is conserved to round-off (1e-13 relative): the ring-mass
+    exchange trades r0 between neighbours in equal and opposite amounts, and sums taken in
+    another order differ only in the last bits."""
     _, sim, mass0, _, _, _ = still_run
     assert ring_masses(sim.particles).sum() == pytest.approx(mass0, rel=1e-13)
 
@@ -97,10 +97,9 @@ def test_hydrostatic_stiffness_below_dp():
     at dz = -dp/2, where the ramp does not accelerate, the force has risen by the
     hydrostatic rho*g*A_wp*dz*(1 + A_wp/(A_tank - A_wp)) (the closed tank's level rises)
     within 6 %, the mean of the way down and the way up against the drift of the start and
-    end loads. A particle lattice that is stiff below dp fails this: at h/dp = 1.41 it is
-    13 % over (dp 0.05 m), at the presets' 2.12 3 % over with the waterline face at 0.90 m
-    (plain dp 0.05 m) and 3.8 % under with it on the hull's 0.88 m (dp 0.0489 m: 610 N
-    against 635 N, one thread)."""
+    end loads. At the presets' h/dp = 2.12 the r-z force rises 3-4 % less than that (the
+    stiffness deficit the 3D comparisons below xfail on); a particle lattice that is stiff
+    below dp, as at h/dp = 1.41, is 13 % over and fails."""
     dp, period, radius = 0.05, 8.0, 3.6
     dev = wavebot()
     s = _preset_settings(dp)
@@ -129,15 +128,10 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     (r = 2-3.5 m, k*r = 3-5) its wave is the outgoing one whose energy flux
     2*pi*r*(rho*g*|eta|^2/2)*c_g carries the BEM's radiation damping B (1,664 N s/m):
     |eta/z| = w*sqrt(B/(2*pi*r*rho*g*c_g)) within 6 %, and its phase falls by k*dr (the
-    finite-depth wavenumber) within 5 %, over the last two whole periods of 8 s. The float's
-    own damping (from its force) is ~20 % over B: the rest is dissipated at the hull, not
-    radiated. Measured at dp 0.0733 m (this test, the presets' h/dp 2.12; 5 min on one
-    thread beside another run): |eta/z| +4.6, 0.0, -5.0, -4.6 % at r = 2, 2.5, 3, 3.5 m, k
-    +4.5 % (fitted over the last 3 s, 1.8 periods: +4.6, +0.3, -3.0, -3.2 %, k +3.1 %, and
-    the figures below); at 0.0489 m (the quick preset) +2.7, +0.9, -4.3, -3.9 %, k +3.8 %,
-    the force's damping 1,988 N s/m and added mass 721 kg (BEM 696). At 0.1467 m (6 dp per
-    float radius, h/dp 1.73; over the last two periods) the r-z wave is -5, -7 % at r = 2,
-    2.5 m and the 3D quarter domain's -4, -2 %; at h/dp 2.12 both are -16 % at 2 m (see QUARTER_AT_6_DP)."""
+    finite-depth wavenumber) within 5 %, over the last two whole periods of 8 s. The
+    tolerances hold the discretisation at dp 0.0733 m (the presets' h/dp 2.12): |eta/z|
+    +4.6, 0.0, -5.0, -4.6 % at r = 2, 2.5, 3, 3.5 m, k +4.5 %. The float's own damping (from
+    its force) is ~20 % over B: the rest is dissipated at the hull, not radiated."""
     from wectool.bem import solve
     from wectool.metrics import harmonic_fit
     from wectool.sph.output import Probe, sample
@@ -196,11 +190,9 @@ def test_continuity_near_the_axis(r_over_dp):
     """The continuity rate of a particle at radius r in the linear field u = a*r, w = b*z is
     -rho*div v, div v = (1/r) d(r u)/dr + dw/dz = 2a + b: within 2 % on the lattice (r =
     1.5 dp), within 20 % for one particle moved from dp/2 towards the axis, into r < r_min =
-    dp/2 (measured: 0.864, 0.936, 0.992, 0.992 of it at r/dp = 0.05, 0.25, 0.5, 1.5; the
-    lattice it left is no longer regular). The plain r-weighted divergence gave r/r_min of it
-    there (0.097 and 0.492): on the axis a particle neither compressed nor expanded, and under
-    the heaving float one was sucked into the hull, the start of the Case130 dp = 0.03 m
-    axis jet (see :mod:`wectool.sph.axisymmetric`)."""
+    dp/2, where the divergence is blended with its on-axis limit (0.86, 0.94, 0.99 of it at
+    r/dp = 0.05, 0.25, 0.5: the lattice it left is no longer regular). A divergence that is
+    only r-weighted gives r/r_min of it there (0.1 at r/dp = 0.05) and fails."""
     from wectool.sph.generator import Case, lattice
     from wectool.sph.runner import Simulation
 
@@ -228,11 +220,11 @@ def test_pressure_work_balances_between_real_rings(r_lo):
     """Energy: between real rings the pressure force and the continuity of the module doc
     are a compatible pair (the pressure work of a pair is the internal energy p/rho^2 drho
     it stores), so sum_a M_a (v_a.dv_a/dt + p_a/rho_a^2 drho_a/dt) over the pair terms is 0
-    but for the density ratio of a pair (hydrostatic here, ~1e-3 over 2h): measured 5.3e-5 of
-    the pair power sum_a |M_a v_a.dv_a/dt| in water at r = 1-1.5 m with random velocities,
-    4.8e-5 at r = 0-0.5 m. There the pairs with the axis mirror images make energy (5.6e-3 of
-    the pair power in this field; the module doc measures what it does to Case130), and
-    :func:`pressure_work_imbalance` must give the runner's own rates' imbalance."""
+    but for the density ratio of a pair (hydrostatic here, ~1e-3 over 2h), 5e-5 of the pair
+    power sum_a |M_a v_a.dv_a/dt| in water at r = 1-1.5 m and at r = 0-0.5 m with random
+    velocities (bound 5e-4). Near the axis the pairs with the mirror images make energy
+    (5.6e-3 of the pair power in this field), and :func:`pressure_work_imbalance` must give
+    the runner's own rates' imbalance, real and mirror, to round-off."""
     from wectool.sph.axisymmetric import pressure_work_imbalance
     from wectool.sph.generator import Case, lattice
     from wectool.sph.runner import Simulation
@@ -327,8 +319,8 @@ def test_float_released_at_design_draft_stays(tmp_path):
 @pytest.mark.slow
 def test_free_decay_period_matches_linear_model(tmp_path):
     """Released 0.05 m high, the float's decay period is within 5 % of the linear model's
-    (Cummins with the BEM coefficients, the same crossing analysis). Measured at dp 0.0489
-    m (0.05 rounded to the waterline): 1.656 s against 1.617 s, +2.4 %."""
+    (Cummins with the BEM coefficients, the same crossing analysis); at dp 0.0489 m (0.05
+    rounded to the waterline) it is 2.4 % long (1.656 s against 1.617 s)."""
     from wectool.model import scene_hydro
     from wectool.sph.wec import fast_prediction
 
@@ -359,14 +351,9 @@ def test_small_amplitude_against_linear_model(tmp_path):
     """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
     d1 >= 0.95 (the linear regime, where viscosity is negligible). The heave (0.014 m) is
     below dp, where a lattice stiff below dp shows (see test_hydrostatic_stiffness_below_dp).
-    Measured at dp 0.05 -> 0.0489 m, one thread (5,319 particles, 50,040 steps, 15 min):
-    d1_z 0.951, d1_v 0.966, heave 14.0 mm against 14.4 mm linear, with the presets'
-    free-slip walls and the 2D shifting threshold 1.95. With the artificial viscosity on the
-    walls (visco_bound 1) d1_z was 0.918 (13.5 mm: its Stokes layer damps the float); free
-    slip with the threshold 1.75, 0.928 (13.9 mm, but the float drifted up 2.0 mm by 23 s,
-    the shift lifting the third row below the surface; 1.2 mm with 1.95). Earlier, with the
-    viscosity on the walls: 0.866 at dp 0.05 m and h/dp 2.12 before the waterline rounding, 0.644 at
-    h/dp 1.41; 0.9475 at 0.02514 m (13.3 mm, 89 min)."""
+    At dp 0.05 -> 0.0489 m with the presets' free-slip walls the run gives d1_z 0.951 (heave
+    14.0 mm against 14.4 mm linear), so the bound is tight: the Stokes layer of viscous walls
+    (visco_bound 1) damps the float to 13.5 mm, d1_z 0.918, and fails it."""
     s = _scene_run(tmp_path, "small", force={"amplitude": 100.0}, sph={"dp": 0.05})
     d1 = s["attrs"]["d1_z"]
     print(f"100 N: d1_z = {d1:.3f}, amplitude SPH {s['attrs']['amplitude_z_sph']:.4f} m, "
@@ -426,9 +413,8 @@ def axi_and_3d():
     at 0.15 m one of 0.896 m) and the same h (h/dp = 2.12, the axisymmetric presets' coefh
     1.5; coefh = 1.5*sqrt(2/3) in 3D), axisymmetric and 3D quarter domain, both with the
     presets' particle shifting and free-slip walls: {name: (t, z, v, F)} on one grid from
-    0.5 s. Printed beside: each float's load at rest (before the trim) and the
-    radiated wave per unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half
-    (see QUARTER_AT_6_DP)."""
+    0.5 s. It prints each float's load at rest (before the trim) and the radiated wave per
+    unit heave at r = 1.5 and 2 m, |eta/z| at 0.6 Hz over the second half."""
     dp, duration = 0.15, 6.0
     t = np.arange(0.5, duration - 0.1, 0.01)
     out = {}
@@ -451,36 +437,17 @@ def _late_amplitude(t, x):
     return abs(harmonic_fit(t[late], x[late], 0.6))
 
 
-QUARTER_AT_6_DP = ("at the same dp the r-z float heaves 8-11 % more than the 3D one, free-slip walls in both modes: at "
-                   "dp 0.88/6 = 0.1467 m (both cores, 15 min) force 1781 vs 1639 N (+8.7 %), d1_z 0.954, d1_v "
-                   "0.953, heave 134 vs 121 mm; at 0.0978 m (the 3D run 1 h on both "
-                   "cores) force -0.3 %, d1_z 0.932, d1_v 0.938, 118 vs 109 mm. The coarse float is forced at its "
-                   "resonance, where it heaves as 1/damping, and the modes differ in the damping of the force on the "
-                   "float (1,729 vs 1,862 N s/m at 0.0978 m), not in the wave it makes: heaved by 0.1 m at 0.6 Hz "
-                   "at 0.1467 m both floats make the same wave at r = 1.5-2 m within 1 % over whole periods, while "
-                   "their forces' damping differs by 11-16 % (wectool.sph.axisymmetric). Neither the hull rings' "
-                   "force nor the momentum the fluid takes from them (the r-z ring pair forces are not equal and "
-                   "opposite) reproduces the 3D float's, and an r-z WaveBot 2.9 % wider does (h/dp 1.73: d1_z 0.982, "
-                   "force +0.3 %). The gap shrinks with dp (r-z heave over 3-6 s of 6: 134, 118, 102, 108, 105.5 "
-                   "and 107.5 mm at dp 0.1467, 0.0978, 0.0733, 0.0489, 0.0367 and 0.0303 m): "
-                   "at 0.0489 m, against the 3D run at 0.0978 m, d1_z 0.976, d1_v 0.984, force -1.9 %. At "
-                   "0.0733 m the sign turns: the 3D run (250,040 particles in the quarter; settled in 25 min, "
-                   "then 3.99 s in 6,235 steps, 98 min on both cores, stopped there) heaves 5.7 % more than the "
-                   "r-z one over 2.3-4 s (101.2 vs 95.7 mm; the force 1556 vs 1458 N, r-z -6.3 %), d1_z "
-                   "0.964, d1_v 0.960 over 0.5-4 s, the waves per unit heave at 1.5-2 m within 2.4 %; over 2.3-4 s "
-                   "the r-z float at 0.0489-0.0303 m heaves 100.4-101.9 mm (force 1510-1519 N, -2.4 to -3.0 %)")
+QUARTER_AT_6_DP = ("at 6 dp per float radius the r-z and 3D quarter-domain hulls make the same wave (|eta/z| within "
+                   "1 % at r = 1.5-2 m) but their forces' damping differs by 11-16 %, and the coarse float is forced at "
+                   "its resonance, where it heaves as 1/damping: the r-z float heaves 8-11 % more (134 vs 121 mm), "
+                   "its force is 8.7 % larger, d1_z 0.954, d1_v 0.953")
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason=QUARTER_AT_6_DP)
+@pytest.mark.xfail(reason=QUARTER_AT_6_DP, strict=True)
 def test_force_matches_3d_quarter_domain(axi_and_3d):
-    """The fluid force amplitude on the float, axisymmetric vs 3D quarter domain: within 3 %.
-    Measured with viscous walls, on one thread at dp 0.15 m (the r-z run not yet rounded to the waterline): 1638
-    vs 1590 N, +3.0 % (2.99); at 0.1467 m see QUARTER_AT_6_DP. Before the 2D free-surface
-    threshold of shifting left the row below the surface alone, as 3D's already did at this
-    h, 1665 vs 1590 N (+4.7 %); at h/dp 1.41 r-z and 1.73 in 3D, DualSPHysics' defaults,
-    1469 vs 1522 N (-3.5 %): the force moves with h at 2.8 h per float radius. At dp 0.10 m
-    (same h/dp; the 3D run 103,804 particles, 62 min on one core) 1555 vs 1562 N (-0.4 %)."""
+    """The fluid force amplitude on the float over the second half, axisymmetric vs 3D
+    quarter domain at the same dp and h: within 3 %."""
     (t, _, _, fa), (_, _, _, fb) = axi_and_3d["axi"], axi_and_3d["3d"]
     a, b = _late_amplitude(t, fa), _late_amplitude(t, fb)
     print(f"force amplitude: axisymmetric {a:.0f} N, 3D quarter {b:.0f} N")
@@ -488,15 +455,10 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason=QUARTER_AT_6_DP)
+@pytest.mark.xfail(reason=QUARTER_AT_6_DP, strict=True)
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
-    """Heave z and v, axisymmetric vs 3D quarter domain at the same dp: d1 >= 0.98. Measured
-    with viscous walls, on one thread at dp 0.15 m (not yet rounded): d1_z 0.981, d1_v 0.981, heave amplitude
-    114 vs 111 mm, mean 8.9 vs 9.6 mm (before the 2D free-surface threshold of shifting:
-    0.945 and 0.973, the r-z float's mean 16 mm; at DualSPHysics' default h in each mode 0.895 and 0.898). Not yet at dp
-    0.10 m (the same h/dp): d1_z 0.951, d1_v 0.954, heave amplitude 106 vs 100 mm; both runs
-    moved less than at 0.15 m, the 3D one by 10 %, the r-z one by 8 % (r-z at dp 0.04 m,
-    the quick preset: 107 mm)."""
+    """Heave z and v from 0.5 s, axisymmetric vs 3D quarter domain at the same dp and h:
+    index of agreement d1 >= 0.98."""
     from wectool.metrics import index_of_agreement
 
     (t, za, va, _), (_, zb, vb, _) = axi_and_3d["axi"], axi_and_3d["3d"]
@@ -513,29 +475,29 @@ def _quarter_reference(n: int) -> Path:
     return Path(__file__).parent / "data" / f"case130_quarter_3d_n{n}.csv"
 
 
+STIFFNESS_DEFICIT = ("the r-z float's fluid force rises ~3 % less than hydrostatics when it is pushed down "
+                     "(test_hydrostatic_stiffness_below_dp), so its reactance differs from the 3D float's while their "
+                     "damping agrees within 4 %")
 STORED_3D = {
-    (12, 12): "the same dp, 0.0733 m, the dip of the r-z heave in dp (wectool.sph.axisymmetric): d1_z 0.964, d1_v "
-              "0.960, force -6.2 %",
-    (11, 11): "the same dp, 0.08 m: d1_z 0.971, d1_v 0.973, force +1.4 %; the r-z float heaves 4.6 % more (107.0 vs "
-              "102.3 mm over 2.3-4 s) and lags by 2.4 degrees",
-    (18, 12): "the converged r-z float (0.0489 m) against the 3D quarter at 0.0733 m: d1_z 0.977, d1_v 0.974, force "
-              "-2.4 % (at 0.0367 m 0.976, 0.977, -2.9 %); it lags the 3D float by about 3 degrees and heaves 2-3 % "
-              "less from 2.5 s; the 3D runs at 0.08 and 0.0733 m agree with each other at d1_z 0.987, whether they "
-              "have converged is not known (wectool.sph.axisymmetric)",
+    (12, 12): STIFFNESS_DEFICIT + "; at 0.0733 m the r-z heave is also in a dip in dp (96 mm over 2.3-4 s, 97 mm at "
+              "0.0677 m, against 102-112 mm at the other dp from 0.0489 to 0.088 m; the force's damping 5-18 % "
+              "higher there): d1_z 0.964, d1_v 0.960, force -6.2 %",
+    (11, 11): STIFFNESS_DEFICIT + "; at the same dp, 0.08 m, the r-z float heaves 4.6 % more and lags by 2.4 degrees: "
+              "d1_z 0.971, d1_v 0.973, force +1.4 %",
+    (18, 12): STIFFNESS_DEFICIT + "; the converged r-z float (0.0489 m) against the 3D quarter at 0.0733 m heaves 2-3 % "
+              "less from 2.5 s and lags by 2.7 degrees: d1_z 0.977, d1_v 0.974, force -2.4 %",
 }
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("n_rz, n_3d", [pytest.param(*pair, marks=pytest.mark.xfail(reason=why))
+@pytest.mark.parametrize("n_rz, n_3d", [pytest.param(*pair, marks=pytest.mark.xfail(reason=why, strict=True))
                                         for pair, why in STORED_3D.items()])
 def test_run_matches_stored_3d_quarter_domain(n_rz, n_3d):
     """The r-z float at dp 0.88/n_rz against the 3D quarter domain stored at 0.88/n_3d: heave
-    z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half. The issue asks
-    for it at the same dp; (18, 12) is the r-z float at the quick preset's dp, where its
-    heave has converged (d1_z 0.996 against 0.0303 m), against the finest 3D run this
-    machine makes. The 3D runs: n = 12, 250,040 particles, 4.05 s in 2 h 15 min on both
-    cores; n = 11, 194,688 particles, 1 h 29 min (both with 1 s of settling; d1_z 0.987
-    between them, heave 101.2 and 102.3 mm over 2.3-4 s). Measured: see STORED_3D."""
+    z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half: at the same
+    dp (n_rz = n_3d), and (18, 12) the r-z float at dp 0.0489 m, where its heave
+    has converged (d1_z 0.996 against dp 0.0303 m), against the finer stored 3D run. The two
+    stored 3D runs (n = 11 and 12) agree with each other at d1_z 0.987."""
     from wectool.metrics import index_of_agreement
 
     ref = np.loadtxt(_quarter_reference(n_3d), delimiter=",").T
