@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 
 from wectool.design import SweepSettings, design_sweep, evaluate_design, grid_points
+from wectool.validation import references
+from wectool.waves import group_velocity, jonswap, wavenumber
 
 SETTINGS = dict(n_freq=12, panel_size=0.15, nk=12, nb=12)
 
@@ -19,11 +21,20 @@ SETTINGS = dict(n_freq=12, panel_size=0.15, nk=12, nb=12)
 def test_grid_points_and_wavebot_point(tmp_path):
     pts = grid_points(radius=[0.7, 0.88], mass=[858.0])
     assert len(pts["radius"]) == 2 and np.all(pts["wall_draft"] == 0.16)
-    res = evaluate_design((0.88, 0.16, 0.37, 0.35, 858.0), SweepSettings(cache=str(tmp_path), **SETTINGS))
-    # the undamped resonance estimate for the WaveBot is about 0.6-0.7 Hz (study: ~0.65 Hz)
-    assert 0.55 < res["resonance_hz"] < 0.75
+    settings = SweepSettings(cache=str(tmp_path), **SETTINGS)
+    res = evaluate_design((0.88, 0.16, 0.37, 0.35, 858.0), settings)
+    published = references.wavebot_study()["radiation_multisine_case063_mask2b"]["resonance_hz_all_methods"]
+    assert res["resonance_hz"] == pytest.approx(published, abs=0.03)
     assert res["stiffness"] == pytest.approx(1000 * 9.81 * math.pi * 0.88**2)
-    assert res["best_power"] > 0 and res["best_b_pto"] < 0  # absorbing gains are damping (b < 0)
+    cone = math.pi * 0.37 / 3 * (0.88**2 + 0.88 * 0.35 + 0.35**2)
+    assert res["volume"] == pytest.approx(math.pi * 0.88**2 * 0.16 + cone, rel=1e-3)
+    # in a sea state no heaving body of revolution absorbs more than the sum of J/k over
+    # the spectral components (deep water)
+    om = np.linspace(0.01, 20.0, 20000)
+    sea = settings.waves
+    bound = np.sum(1000 * 9.81 * group_velocity(om) * jonswap(om, sea["hs"], sea["tp"], sea["gamma"])
+                   / wavenumber(om)) * (om[1] - om[0])
+    assert 0 < res["best_power"] < bound and res["best_b_pto"] < 0  # absorbing gains are damping (b < 0)
 
 
 def test_executors_give_identical_files(tmp_path):
@@ -91,8 +102,6 @@ def test_sweep_killed_and_resumed_matches_uninterrupted(tmp_path):
 def test_best_regular_wave_power_reaches_the_heave_absorption_limit(tmp_path):
     """Falnes: an axisymmetric heaving body absorbs at most J/k in a regular wave (capture
     width lambda/2pi), whatever its shape; the best PI gains reach that limit."""
-    from wectool.waves import group_velocity, wavenumber
-
     H, T, depth = 0.11, 1.58, 2.0
     w = 2 * math.pi / T
     limit = 1000 * 9.81 * H**2 / 8 * float(group_velocity(w, depth)) / float(wavenumber(w, depth))
