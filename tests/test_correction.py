@@ -90,7 +90,7 @@ def test_multisine_runs_recover_the_drag_by_stochastic_linearisation(wavebot_dev
     """Cummins runs with a true quadratic force under a pink multisine (Case063's kind, 50 s
     period) at three rms levels. The fit uses c_v = sqrt(8/pi) sigma_v per component, exact
     for Gaussian velocity only: a periodic multisine is nearly Gaussian, so Cd comes back
-    within 10 % and b_f within 20 % (measured: 1.28 and 68.8 for 1.2 and 60, seed 63)."""
+    within 10 % and b_f within 20 %."""
     from wectool.control import MultisineForce
     from wectool.correction import correction_from_runs
     from wectool.model import Correction, FrequencyModel

@@ -7,6 +7,7 @@ import pytest
 
 from wectool import MeshError, wavebot
 from wectool.meshfiles import read_mesh, write_gdf, write_mesh
+from wectool.validation import references
 
 R, R_BOT, Z_WALL, DRAFT = 0.88, 0.35, -0.16, 0.53
 
@@ -32,7 +33,8 @@ def test_wavebot_hydrostatics_exact():
     dev = wavebot()
     hs = dev.hydrostatics()
     assert hs.volume == pytest.approx(analytic_volume(0.0), rel=1e-12)
-    assert hs.volume == pytest.approx(0.8561, abs=5e-5)  # issue: exact 0.8561 (paper rounds to 0.858)
+    paper = references.wavebot_study()["device"]
+    assert hs.volume == pytest.approx(paper["displaced_volume_m3"], rel=3e-3)  # given to 3 figures
     assert hs.waterplane_area == pytest.approx(math.pi * R**2, rel=1e-12)
     assert hs.stiffness == pytest.approx(1000 * 9.81 * math.pi * R**2, rel=1e-12)
     # centre of buoyancy from the analytic first moments of cylinder + frustum

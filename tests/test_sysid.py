@@ -9,6 +9,7 @@ from wectool.errors import SceneError
 from wectool.metrics import harmonic_fit, index_of_agreement
 from wectool.model import FrequencyModel
 from wectool.timedomain import Cummins
+from wectool.validation import references
 
 
 def test_index_of_agreement_by_hand():
@@ -47,7 +48,7 @@ def test_fft_impedance_of_a_known_system():
 def test_multisine_identification_through_cummins(wavebot_device, wavebot_hydro):
     """Pink multisine 0.25-1.00 Hz, 100 s period (the study's Case063 signal) through the
     Cummins model of the BEM WaveBot; Zi by FFT over the last whole period within 2 % of
-    the frequency model's Zi; its Im(Zi) crosses zero at the study's 0.65 Hz (+-0.03)."""
+    the frequency model's Zi; its Im(Zi) crosses zero at the study's reading (+-0.03 Hz)."""
     sig = MultisineForce(0.25, 1.0, 100.0, 300.0, seed=1, ramp_time=10.0)
     ts = Cummins(wavebot_device, wavebot_hydro).run(200.0, 0.01, sig)
     freq, zi = impedance_fft(ts.t[:-1], ts.f_ext[:-1], ts.v[:-1], 100.0, band=(0.25, 1.0), n_periods=1)
@@ -58,7 +59,8 @@ def test_multisine_identification_through_cummins(wavebot_device, wavebot_hydro)
     assert np.max(np.abs(smooth - zm) / np.abs(zm)) < 0.02
     i = np.nonzero(np.diff(np.sign(smooth.imag)))[0][0]
     cross = np.interp(0.0, smooth.imag[i:i + 2], freq[i:i + 2])
-    assert cross == pytest.approx(0.65, abs=0.03)
+    published = references.wavebot_study()["radiation_multisine_case063_mask2b"]["resonance_hz_all_methods"]
+    assert cross == pytest.approx(published, abs=0.03)
 
 
 def test_monochromatic_least_squares_impedance(wavebot_device, analytic_wavebot_hydro):
