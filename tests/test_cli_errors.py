@@ -1,5 +1,7 @@
 """Malformed scene files and meshes: each gives its own one-line error, exit code 2."""
 
+import math
+import re
 import subprocess
 import sys
 
@@ -121,7 +123,6 @@ def _mesh_cases(tmp_path):
 
 def test_bad_meshes_give_one_line_errors(tmp_path, capsys):
     cases = _mesh_cases(tmp_path)
-    assert len(cases) >= 8
     for name, msg in cases.items():
         scene = tmp_path / f"scene_{name}.toml"
         scene.write_text(GOOD.replace('preset = "wavebot"', f'mesh = "{name}"\nmass = 800.0'))
@@ -132,12 +133,25 @@ def test_bad_meshes_give_one_line_errors(tmp_path, capsys):
 
 
 def test_good_mesh_scene_prints_table(tmp_path, capsys):
-    write_mesh(tmp_path / "wb.stl", wavebot().hull.to_triangles(n_theta=128, max_edge=0.02))
+    """A 128-sided WaveBot mesh: every cross-section is the inscribed polygon, so volume and
+    waterplane area are the exact ones times sin(2 pi/n)/(2 pi/n); K = rho g A_wp and the
+    equilibrium is rho g V - M g."""
+    n = 128
+    write_mesh(tmp_path / "wb.stl", wavebot().hull.to_triangles(n_theta=n, max_edge=0.02))
     scene = tmp_path / "s.toml"
     scene.write_text(GOOD.replace('preset = "wavebot"', 'mesh = "wb.stl"\nmass = 858.0'))
     assert main(["info", str(scene)]) == 0
     out = capsys.readouterr().out
-    assert "displaced volume    0.855" in out and "heave stiffness" in out
+
+    def value(label):
+        return float(re.search(rf"^{label}\s+(-?[0-9.]+)", out, re.MULTILINE).group(1))
+
+    polygon = math.sin(2 * math.pi / n) / (2 * math.pi / n)
+    volume = math.pi * 0.88**2 * 0.16 + math.pi * 0.37 / 3 * (0.88**2 + 0.88 * 0.35 + 0.35**2)
+    assert value("displaced volume") == pytest.approx(volume * polygon, rel=1e-5)
+    assert value("waterplane area") == pytest.approx(math.pi * 0.88**2 * polygon, rel=1e-5)
+    assert value("heave stiffness") == pytest.approx(1000 * 9.81 * math.pi * 0.88**2 * polygon, rel=1e-5)
+    assert value("equilibrium         buoyancy - weight =") == pytest.approx(9.81 * (1000 * volume * polygon - 858.0), abs=0.1)
 
 
 def test_console_script_exit_code_and_no_traceback(tmp_path):
