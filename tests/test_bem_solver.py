@@ -101,9 +101,8 @@ def wavebot_problem():
 @pytest.mark.parametrize("f_hz", [0.3, 0.6, 1.0])
 def test_wavebot_energy_and_haskind_relations(wavebot_problem, f_hz):
     """B33 = k |X3|^2 / (4 rho g Cg) with the Haskind excitation (1 %), and Haskind
-    excitation vs direct diffraction + Froude-Krylov (2 %). (The energy identity holds for
-    the discrete source method only as the mesh converges: 1.9 % at 0.1 m panels, 0.9 % at
-    0.05 m near the damping peak.)"""
+    excitation vs direct diffraction + Froude-Krylov (2 %). The energy identity holds for
+    the discrete source method only as the mesh converges, hence the fine 0.05 m panels."""
     dev, prob = wavebot_problem
     w = 2 * np.pi * f_hz
     r = prob.frequency(w, [0.0], haskind=True)
