@@ -11,7 +11,8 @@ Excitation: Haskind magnitude |X| = sqrt(4 rho g Cg B / k) (deep water) with a s
 phase lag -0.2 k [rad]. Stiffness: rho g A_wp of the WaveBot hull.
 
 ``wavebot_hydro``: the project's own BEM for the WaveBot (deep water, 0.1-1.6 Hz, 31
-frequencies, 0.08 m panels with rotational symmetry; about 2 s), for the WaveBot cases.
+frequencies, 0.08 m panels with rotational symmetry), for the WaveBot cases; a BEM result that
+fails B >= 0 or Haskind's relation fails the tests that use it.
 """
 
 from __future__ import annotations
