@@ -284,3 +284,23 @@ def test_overwrite_replaces_and_atomic_outputs(tmp_path, capsys, analytic_wavebo
     assert main(argv + ["--overwrite"]) == 0
     assert (tmp_path / "o" / "good_frequency.h5").stat().st_mtime_ns != first
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["good_frequency.h5", "good_frequency.png"]
+
+
+def test_mesh_scene_bem_from_the_command_line(tmp_path):
+    """A mesh hull's BEM runs from the scene (its panels are its triangles; [bem] panel_size
+    is for axisymmetric hulls and is refused on a mesh): the 48-sided WaveBot mesh's heave
+    added mass and damping within 5 % of the axisymmetric hull's at 0.6 Hz."""
+    from wectool.bem import solve
+    from wectool.hydro import HydroData
+
+    write_mesh(tmp_path / "wb.stl", wavebot().hull.to_triangles(n_theta=48, max_edge=0.12))
+    scene = tmp_path / "s.toml"
+    text = GOOD.replace('preset = "wavebot"', 'mesh = "wb.stl"\nmass = 858.0') + "\n[bem]\nf_min = 0.6\nf_max = 0.6\nn_freq = 1\n"
+    scene.write_text(text)
+    assert main(["bem", str(scene), "--out", str(tmp_path / "hydro.h5"), "--quiet"]) == 0
+    mesh = HydroData.load(tmp_path / "hydro.h5")
+    axi = solve(wavebot(), mesh.omega, depth=1.5, panel_size=0.05)
+    for name in ("added_mass", "radiation_damping"):
+        assert getattr(mesh, name)[0, 0, 0] == pytest.approx(getattr(axi, name)[0, 0, 0], rel=0.05), name
+    scene.write_text(text.replace("n_freq = 1\n", "n_freq = 1\npanel_size = 0.1\n"))
+    assert main(["info", str(scene)]) == 2

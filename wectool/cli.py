@@ -168,7 +168,7 @@ def _cmd_bem(args) -> int:
     path.parent.mkdir(parents=True, exist_ok=True)
     with tqdm(total=s.n_freq, desc="bem", unit="freq", disable=args.quiet) as bar:
         hd = bem.solve(scene.device, s.omega, depth=scene.depth, dofs=tuple(scene.device.dofs),
-                       panel_size=s.panel_size, lid=s.lid, progress=bar.update)
+                       progress=bar.update, **s.mesh_options(scene.device.hull))
     print(bem.summary(hd, scene.device.mass))
     print(f"wrote {hd.save(path)}")
     if args.bemio:

@@ -90,9 +90,9 @@ def run_correction(scene, out=None, progress: bool = True):
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     b = scene.bem
-    print(f"[BEM] {scene.device.name}: {b.n_freq} frequencies {b.f_min:g}-{b.f_max:g} Hz, panel size "
-          f"{b.panel_size:g} m, depth {depth:g} m", flush=True)
-    hydro = cached_bem(scene.device, b.omega, depth=depth, panel_size=b.panel_size, lid=b.lid)
+    print(f"[BEM] {scene.device.name}: {b.n_freq} frequencies {b.f_min:g}-{b.f_max:g} Hz, "
+          f"{b.mesh_label(scene.device.hull)}, depth {depth:g} m", flush=True)
+    hydro = cached_bem(scene.device, b.omega, depth=depth, **b.mesh_options(scene.device.hull))
     records = []
     for i, run in enumerate(runs, 1):
         opts = options(run)
@@ -107,7 +107,7 @@ def run_correction(scene, out=None, progress: bool = True):
     corr = correction_from_runs(records, FrequencyModel(scene.device, hydro).impedance, hs.waterplane_area,
                                 rho=scene.device.rho, degree=int(table.get("degree", 0)),
                                 provenance={"scene": str(scene.path or scene.name), "depth": depth,
-                                            "bem_panel_size": b.panel_size})
+                                            "bem_mesh": b.mesh_label(scene.device.hull)})
     path = corr.save(out / str(table.get("output", "correction.h5")))
     print(f"correction: b_f = {corr.b_f(2 * math.pi * runs[0].force.spectrum()[0][0]):.1f} N s/m, Cd = {corr.cd:.3g}, "
           f"residual rms {corr.residual_rms:.3g} N s/m{'; ' + corr.notes if corr.notes else ''}")

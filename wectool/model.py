@@ -397,8 +397,7 @@ def scene_hydro(scene, hydro_file=None):
         from .bem import solve  # noqa: F401  (the BEM must exist)
     except ImportError:
         raise SceneError("hydro", "no HydroData: the BEM solver is not available; pass --hydro FILE") from None
-    return cached_bem(scene.device, scene.bem.omega, depth=scene.depth, panel_size=scene.bem.panel_size,
-                      lid=scene.bem.lid)
+    return cached_bem(scene.device, scene.bem.omega, depth=scene.depth, **scene.bem.mesh_options(scene.device.hull))
 
 
 def run_scene(scene, out, hydro=None) -> list:

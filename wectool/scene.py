@@ -57,6 +57,18 @@ class BemSettings:
     def omega(self) -> np.ndarray:
         return 2 * np.pi * np.linspace(self.f_min, self.f_max, self.n_freq)
 
+    def mesh_options(self, hull) -> dict:
+        """The panel-mesh options for ``hull``: ``panel_size`` sizes the meridian panels of an
+        axisymmetric hull; a mesh hull's panels are its own triangles."""
+        if isinstance(hull, AxisymmetricHull):
+            return {"panel_size": self.panel_size, "lid": self.lid}
+        return {"lid": self.lid}
+
+    def mesh_label(self, hull) -> str:
+        """How ``hull`` is panelled, for logs."""
+        opts = self.mesh_options(hull)
+        return f"panel size {opts['panel_size']:g} m" if "panel_size" in opts else "panels: the mesh's triangles"
+
 
 @dataclass(frozen=True)
 class RunSettings:
@@ -201,6 +213,9 @@ def scene_from_dict(raw: dict, base: Path = Path("."), path: Path | None = None)
     bem = BemSettings(f_min=b.num("f_min", 0.2, 0.0, 20.0, low_open=True), f_max=b.num("f_max", 1.2, 0.0, 20.0, low_open=True),
                       n_freq=b.integer("n_freq", 51, 1, 10000), panel_size=b.num("panel_size", 0.05, 1e-4, 10.0),
                       lid=b.flag("lid", True))
+    if b.has("panel_size") and not isinstance(device.hull, AxisymmetricHull):
+        raise SceneError("bem.panel_size", "applies to axisymmetric hulls only: a mesh hull's BEM panels are "
+                         "its own triangles (refine the mesh file instead)")
     if bem.f_max < bem.f_min or (bem.n_freq > 1 and bem.f_max == bem.f_min):
         raise SceneError("bem.f_max", f"{bem.f_max:g} Hz must exceed bem.f_min = {bem.f_min:g} Hz")
     r = _Table("run", raw.get("run", {}), ("duration", "dt", "ramp_time", "initial_heave", "output"))

@@ -128,10 +128,10 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
     rad_scene = _sph_radiation_scene(opts)
     f_rad = rad_scene.force.frequency
 
-    log.step(f"BEM: {dev.name}, {bem.n_freq} frequencies {bem.f_min:g}-{bem.f_max:g} Hz, panel size {bem.panel_size:g} m")
+    log.step(f"BEM: {dev.name}, {bem.n_freq} frequencies {bem.f_min:g}-{bem.f_max:g} Hz, {bem.mesh_label(dev.hull)}")
     t0 = time.perf_counter()
-    hydro_rad = cached_bem(dev, bem.omega, depth=rad_scene.depth, panel_size=bem.panel_size, lid=bem.lid)
-    hydro_wave = cached_bem(dev, bem.omega, depth=scene.depth, panel_size=bem.panel_size, lid=bem.lid)
+    hydro_rad = cached_bem(dev, bem.omega, depth=rad_scene.depth, **bem.mesh_options(dev.hull))
+    hydro_wave = cached_bem(dev, bem.omega, depth=scene.depth, **bem.mesh_options(dev.hull))
     log.say(f"BEM at depths {rad_scene.depth:g} m and {scene.depth:g} m: {hydro_rad.mesh.get('panels')} panels, "
             f"{time.perf_counter() - t0:.1f} s (cached runs are instant)")
 
