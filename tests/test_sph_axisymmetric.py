@@ -16,21 +16,19 @@ from wectool.device import wavebot
 from wectool.errors import SceneError
 from wectool.scene import scene_from_dict
 from wectool.sph import wec
-from wectool.sph.axisymmetric import ring_masses, waterline_dp
+from wectool.sph.axisymmetric import ring_masses
 from wectool.sph.bodies import RigidBody, hull_shape
 from wectool.sph.settings import Settings
 from wectool.sph.tank import calm_tank
+from wectool.validation import cases
 
 DP = 0.06
 DEPTH = 1.5
 
 
 def _preset_settings(dp):
-    """Axisymmetric Settings at dp (rounded to the WaveBot's waterline, as wec does) with the
-    quick preset's h, shifting and free-slip walls, DEPTH of water."""
-    preset = wec.AXISYMMETRIC_PRESETS["quick"]
-    return Settings(dim=2, dp=waterline_dp(wavebot().hull, dp), axisymmetric=True, coefsound=10.0, coefh=preset["coefh"],
-                    h_water=DEPTH, shifting=preset["shifting"], visco_bound=preset["visco_bound"])
+    """The validation cases' r-z WaveBot settings at dp with DEPTH of water."""
+    return cases.axisymmetric_wavebot_settings(dp, DEPTH)
 
 
 def _fixed_float(dp=DP):
@@ -84,41 +82,17 @@ def test_ring_mass_conserved(still_run):
 
 
 def _heaved_float(settings, z, dz_dt, radius, **damping):
-    """The WaveBot in the calm r-z tank of ``radius`` [m] (``damping``: calm_tank's
-    side_damping and bottom_damping [m]), its heave prescribed: z(t) [m], dz/dt(t) [m/s]."""
-    dev = wavebot()
-    body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
-        lambda t: np.array([0.0, 0.0, z(t)]), lambda t: np.array([0.0, 0.0, dz_dt(t)])))
-    return calm_tank(settings, DEPTH, radius, body_shape=hull_shape(dev.hull), body=body, **damping).simulation()
+    """The validation cases' heaved WaveBot in a calm r-z tank of ``radius`` and DEPTH."""
+    return cases.heaved_wavebot(settings, z, dz_dt, radius, DEPTH, **damping)
 
 
 def test_hydrostatic_stiffness_below_dp():
-    """The float pushed down by dp over 4 s and back over 4 s (a slow half-cosine in heave):
-    at dz = -dp/2, where the ramp does not accelerate, the force has risen by the
-    hydrostatic rho*g*A_wp*dz*(1 + A_wp/(A_tank - A_wp)) (the closed tank's level rises)
-    within 6 %, the mean of the way down and the way up against the drift of the start and
-    end loads. At the presets' h/dp = 2.12 the r-z force rises 3-4 % less than that (the
-    stiffness deficit the 3D comparisons below xfail on); a particle lattice that is stiff
-    below dp, as at h/dp = 1.41, is 13 % over and fails."""
-    dp, period, radius = 0.05, 8.0, 3.6
-    dev = wavebot()
-    s = _preset_settings(dp)
-    w = 2.0 * math.pi / period
-    sim = _heaved_float(s, lambda t: -0.5 * dp * (1.0 - math.cos(w * t)), lambda t: -0.5 * dp * w * math.sin(w * t),
-                        radius)
-    sim.settle(1.0)
-    f0, loads = sim.forces["body"][2], {k: [] for k in (0.25, 0.75, 1.0)}
-    while sim.t < period:
-        sim.step()
-        for k, v in loads.items():
-            if abs(sim.t - k * period) < period / 64:
-                v.append(sim.forces["body"][2])
-    drift = 0.5 * (np.mean(loads[1.0]) - f0)  # the load's drift at z = 0, half-way through
-    rise = 0.5 * (np.mean(loads[0.25]) + np.mean(loads[0.75])) - f0 - drift
-    awp = dev.hull.waterplane_area(0.0)
-    expected = s.rho0 * 9.81 * awp * (0.5 * dp) * (1.0 + awp / (math.pi * radius**2 - awp))
-    print(f"dz = -dp/2: force rise {rise:.1f} N, hydrostatic {expected:.1f} N (drift {drift:+.1f} N)")
-    assert abs(rise / expected - 1.0) < 0.06
+    """The r-z float pushed down by dp (0.05 m) over 4 s and back: at dz = -dp/2 the force
+    has risen by the hydrostatic one within 6 % (the validation report's case). At the
+    presets' h/dp = 2.12 it rises 3-4 % less (the stiffness deficit the 3D comparisons
+    below xfail on); a particle lattice stiff below dp, as at h/dp = 1.41, is 13 % over."""
+    comparison = cases.rz_quasi_static_stiffness(0.05)
+    assert not comparison.failures(), comparison.failures()
 
 
 @pytest.mark.slow
