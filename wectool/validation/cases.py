@@ -346,7 +346,11 @@ def flume_wave(height: float = 0.045, period: float = 1.5, depth: float = 0.3, d
          Check("|mean level| [m]", abs(float(np.nanmean(eta))), 0.005)],
         (("quantity", "SPH", "theory"), [("paddle half-stroke [m]", stroke, theory),
                                          ("wave height one wavelength out [m]", a["height_wg1"], height)]),
-        [Panel("t [s]", "eta one wavelength out [m]", (Curve("SPH", t, eta),))])
+        [Panel("t [s]", "eta one wavelength out [m]", (
+            Curve("SPH", t, eta),
+            Curve("target crest and trough +-H/2, over the analysed period",
+                  np.array([duration - wave.period] * 2 + [duration] * 2), 0.5 * height * np.array([1, -1, 1, -1]),
+                  "points")))])
 
 
 def axisymmetric_wavebot_settings(dp: float, depth: float = 1.5):
