@@ -3,7 +3,7 @@
 Every design runs the project's BEM (axisymmetric mesh, rotational symmetry, heave
 radiation + diffraction) into an empty cache, then the frequency-domain model, its
 closed-loop stability verdict and the k_pto x b_pto power grid for a JONSWAP sea state
-(wectool.design.evaluate_design). The hulls: 5 radii x 5 wall drafts x 4 cone depths.
+(wectool.hybrid.design.evaluate_design). The hulls: 5 radii x 5 wall drafts x 4 cone depths.
 
 The sweep's mesh (0.1 m panels, 20 frequencies 0.2-1.2 Hz) is checked against a fine one
 (0.05 m panels, 51 frequencies) on a few designs: the relative change of the best power
@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wectool.design import SweepSettings, design_sweep, evaluate_design, grid_points
+from wectool.hybrid.design import SweepSettings, design_sweep, evaluate_design, grid_points
 
 AXES = {"radius": np.linspace(0.7, 1.05, 5), "wall_draft": np.linspace(0.1, 0.25, 5),
         "cone_depth": np.linspace(0.3, 0.45, 4)}

@@ -46,13 +46,14 @@ from pathlib import Path
 import numpy as np
 
 from wectool.cache import cached_bem, cached_sph
-from wectool.correction import ViscousCorrection, correction_from_runs
-from wectool.model import FrequencyModel
-from wectool.plots import speed_accuracy
+from wectool.hybrid.correction import ViscousCorrection, correction_from_runs
+from wectool.fast.frequency import FrequencyModel
+from wectool.domain.plots import speed_accuracy
 from wectool.validation import references
 from wectool.scene import load_scene, scene_from_dict
-from wectool.speedaccuracy import Row, bem_rows, fast_rows, heave_errors, scene_frequency
-from wectool.sph.wec import options, read_series
+from wectool.hybrid.speedaccuracy import Row, bem_rows, fast_rows, heave_errors, scene_frequency
+from wectool.tanks.options import options
+from wectool.tanks.run import read_series
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = {"Case130": ROOT / "examples" / "case130_radiation.toml", "Case149": ROOT / "examples" / "case149_closed_loop.toml"}
@@ -78,7 +79,7 @@ def sph_runs(scene, dps, duration, hydro) -> list:
     for dp in dps:
         run = sph_scene(scene, dp, duration)
         print(f"{scene.name}: SPH dp = {dp:g} m, {options(run).duration:g} s ...", flush=True)
-        h5, reused = cached_sph(run, hydro, progress=False)
+        h5, reused = cached_sph(run, progress=False)
         print(f"{scene.name}:   {'cached' if reused else 'ran'} {h5}", flush=True)
         runs.append((dp, read_series(h5)))
     return runs
@@ -116,7 +117,7 @@ def scene_rows(scene, runs, correction, hydro, panels):
 def correction_from_reference(scene, hydro, runs):
     """Friction fitted to the finest Case130 SPH run (one amplitude: no drag)."""
     dp, s = min(runs, key=lambda r: r[0])
-    records = [{"time": s["time"], "force": s["pto_force"], "velocity": s["heave_velocity"], "signal": scene.force,
+    records = [{"time": s["time"], "force": s["signal_force"], "velocity": s["heave_velocity"], "signal": scene.force,
                 "label": f"Case130 SPH dp {dp:g} m", "dp": dp}]
     return correction_from_runs(records, FrequencyModel(scene.device, hydro).impedance,
                                 scene.device.hydrostatics().waterplane_area, rho=scene.device.rho)

@@ -1,5 +1,5 @@
 """Memory of an SPH scene run: the figures behind the resource guard of `wectool run`
-(wectool.sph.wec.BASE_MEMORY, BYTES_PER_PARTICLE).
+(wectool.tanks.resources.BASE_MEMORY, BYTES_PER_PARTICLE).
 
 Each case runs in a fresh process: the study's radiation tank (WaveBot, 3D quarter
 domain, four mirror planes) is built at dp and stepped 3 times (after a first process
@@ -25,7 +25,7 @@ import numba
 numba.set_num_threads(1)
 from wectool import wavebot
 from wectool.sph.settings import Settings
-from wectool.sph.tank import radiation_tank
+from wectool.tanks.geometry import radiation_tank
 settings = Settings(dim=3, dp=float(sys.argv[1]), coefsound=3.0, h_water=1.5)
 sim = radiation_tank(wavebot(), settings).simulation()
 for _ in range(3):

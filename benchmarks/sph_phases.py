@@ -1,6 +1,6 @@
 """Where an SPH step goes: the time of each phase of a scene's step, one numba thread.
 
-The scene's tank is built as `wectool run` builds it (wectool.sph.wec.options, build_tank,
+The scene's tank is built as `wectool run` builds it (wectool.tanks.options.options, build_tank,
 Tank.simulation; no settling), stepped 3 times (numba compilation, caches), then
 ``--steps`` steps are timed with every phase wrapped in a timer: the neighbour cells
 (displacement check; when rebuilt: sort by cell, state permutation, halo images, view
@@ -63,11 +63,12 @@ def main(argv=None):
     numba.set_num_threads(1)
 
     from wectool.scene import load_scene
-    from wectool.sph import (bodies, damping, integrators, neighbours, particles, runner,
-                             wavemaker, wec)
+    from wectool.sph import bodies, damping, integrators, neighbours, particles, runner, wavemaker
+    from wectool.tanks.geometry import build_tank
+    from wectool.tanks.options import options
 
     scene = load_scene(args.scene)
-    sim = wec.build_tank(scene, wec.options(scene)).simulation()
+    sim = build_tank(scene, options(scene)).simulation()
     sim.settings.threads = 1
     for _ in range(3):
         sim.step()

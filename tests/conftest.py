@@ -24,8 +24,8 @@ import pytest
 
 import wectool
 from wectool import bem
-from wectool.hydro import HydroData
-from wectool.waves import group_velocity, wavenumber
+from wectool.domain.hydro import HydroData
+from wectool.domain.waves import group_velocity, wavenumber
 
 SECTIONS = ((900.0, 2.4, 0.8), (1400.0, 4.6, 0.45), (500.0, 8.0, 0.6))  # (c [N/m], w_j [rad/s], zeta)
 A_INF = 500.0

@@ -6,7 +6,7 @@ import pytest
 import wectool
 from wectool.bem import solve
 from wectool.bem.mesh import panel_mesh
-from wectool.errors import SceneError
+from wectool.domain.errors import SceneError
 
 
 def test_axisymmetric_mesh_reproduces_hydrostatics():

@@ -10,9 +10,9 @@ import wectool
 from wectool.bem import heave_resonance, solve
 from wectool.bem.mesh import panel_mesh
 from wectool.bem.solver import Problem
-from wectool.errors import SceneError
+from wectool.domain.errors import SceneError
 from wectool.validation import cases, references
-from wectool.waves import group_velocity, wavenumber
+from wectool.domain.waves import group_velocity, wavenumber
 
 RHO, G = 1000.0, 9.81
 

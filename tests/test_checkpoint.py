@@ -3,7 +3,6 @@ resumes to the same time series as an uninterrupted one, SIGTERM saves and stops
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
@@ -14,11 +13,11 @@ import numpy as np
 import pytest
 
 from wectool import wavebot
-from wectool.errors import SceneError
+from wectool.domain.errors import SceneError
 from wectool.sph import checkpoint
-from wectool.sph.flume import flume
+from wectool.tanks.flume import flume
 from wectool.sph.settings import Settings
-from wectool.waves import RegularWave
+from wectool.domain.waves import RegularWave
 
 from conftest import analytic_hydro
 
@@ -49,7 +48,7 @@ threads = 1
 checkpoint_every = {every}
 """
 COLUMNS = ("time", "body/body/heave", "body/body/velocity", "body/body/fluid_force",
-           "body/body/pto_force", "force/floor")
+           "body/body/pto_force", "body/body/signal_force", "force/floor")
 
 
 def _flume_sim(threads=None):

@@ -10,7 +10,7 @@ import pytest
 
 from wectool import wavebot
 from wectool.cli import main
-from wectool.meshfiles import write_gdf, write_mesh
+from wectool.domain.meshfiles import write_gdf, write_mesh
 
 GOOD = """
 [scene]
@@ -291,7 +291,7 @@ def test_mesh_scene_bem_from_the_command_line(tmp_path):
     is for axisymmetric hulls and is refused on a mesh): the 48-sided WaveBot mesh's heave
     added mass and damping within 5 % of the axisymmetric hull's at 0.6 Hz."""
     from wectool.bem import solve
-    from wectool.hydro import HydroData
+    from wectool.domain.hydro import HydroData
 
     write_mesh(tmp_path / "wb.stl", wavebot().hull.to_triangles(n_theta=48, max_edge=0.12))
     scene = tmp_path / "s.toml"

@@ -8,7 +8,7 @@ import pytest
 
 import wectool
 from wectool import cli
-from wectool.correction import ViscousCorrection
+from wectool.hybrid.correction import ViscousCorrection
 from wectool.scene import scene_from_dict
 
 
@@ -54,12 +54,12 @@ def test_correct_runs_the_cases_then_reuses_the_cache(tmp_path, monkeypatch, cap
     with h5py.File(out / "tiny_validity.h5", "r") as f:
         assert sorted(f["sph"][:, 0]) == [400.0, 800.0] and f.attrs["dp"] == 0.22
 
-    import wectool.sph.wec as wec
+    import wectool.tanks.run as tank_run
 
     def no_sph(*args, **kwargs):
         raise AssertionError("an identical scene must come from the cache")
 
-    monkeypatch.setattr(wec, "run_scene", no_sph)
+    monkeypatch.setattr(tank_run, "run_tank", no_sph)
     assert cli.main(["correct", str(scene), "--out", str(out), "--quiet"]) == 0
     second = capsys.readouterr().out
     assert second.count("reused cached run") == 2
@@ -69,7 +69,7 @@ def test_correct_runs_the_cases_then_reuses_the_cache(tmp_path, monkeypatch, cap
 
 def test_the_cache_key_follows_what_changes_the_run():
     from wectool.cache import sph_key
-    from wectool.correct import correction_scenes
+    from wectool.runners.correct import correction_scenes
 
     a, b = correction_scenes(scene_from_dict(_raw()))
     assert sph_key(a) != sph_key(b)  # other amplitude
@@ -87,7 +87,7 @@ def test_the_cache_key_follows_what_changes_the_run():
                                            ({"rms": [100.0]}, "correction.rms"),
                                            ({"colour": 1}, "correction.colour")])
 def test_bad_correction_tables_name_the_field(change, field):
-    from wectool.correct import correction_scenes
+    from wectool.runners.correct import correction_scenes
 
     with pytest.raises(wectool.SceneError) as exc:
         correction_scenes(scene_from_dict(_raw(**change)))
@@ -97,7 +97,7 @@ def test_bad_correction_tables_name_the_field(change, field):
 def test_a_multisine_scene_runs_each_rms():
     from pathlib import Path
 
-    from wectool.correct import correction_scenes
+    from wectool.runners.correct import correction_scenes
 
     path = Path(__file__).resolve().parents[1] / "examples" / "case063_multisine.toml"
     import tomllib

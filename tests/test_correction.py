@@ -1,11 +1,10 @@
 """Fitting the viscous correction: recovers known b_f and Cd from describing-function data."""
 
-import math
 
 import numpy as np
 import pytest
 
-from wectool.correction import ViscousCorrection, describing_factor, fit_correction
+from wectool.hybrid.correction import ViscousCorrection, describing_factor, fit_correction
 
 
 def test_describing_function_of_quadratic_drag():
@@ -55,10 +54,11 @@ def test_runs_at_several_amplitudes_recover_the_cummins_drag(tmp_path, wavebot_d
     and friction b_f (time domain, no describing function inside; a frequency-dependent b_f
     taken at each run's frequency) at 3 amplitudes x 3 frequencies; the describing-function
     fit over amplitudes returns the Cd and b_f(omega) put in."""
-    from wectool.control import MonochromaticForce
-    from wectool.correction import correction_from_runs
-    from wectool.model import Correction, FrequencyModel
-    from wectool.timedomain import Cummins
+    from wectool.domain.signals import MonochromaticForce
+    from wectool.hybrid.correction import correction_from_runs
+    from wectool.fast.coefficients import Correction
+    from wectool.fast.frequency import FrequencyModel
+    from wectool.fast.cummins import Cummins
 
     cd = 1.2
     area = wavebot_device.hydrostatics().waterplane_area
@@ -91,10 +91,11 @@ def test_multisine_runs_recover_the_drag_by_stochastic_linearisation(wavebot_dev
     period) at three rms levels. The fit uses c_v = sqrt(8/pi) sigma_v per component, exact
     for Gaussian velocity only: a periodic multisine is nearly Gaussian, so Cd comes back
     within 10 % and b_f within 20 %."""
-    from wectool.control import MultisineForce
-    from wectool.correction import correction_from_runs
-    from wectool.model import Correction, FrequencyModel
-    from wectool.timedomain import Cummins
+    from wectool.domain.signals import MultisineForce
+    from wectool.hybrid.correction import correction_from_runs
+    from wectool.fast.coefficients import Correction
+    from wectool.fast.frequency import FrequencyModel
+    from wectool.fast.cummins import Cummins
 
     area = wavebot_device.hydrostatics().waterplane_area
     solver = Cummins(wavebot_device, analytic_wavebot_hydro, correction=Correction(60.0, 1.2, area))
@@ -111,9 +112,9 @@ def test_multisine_runs_recover_the_drag_by_stochastic_linearisation(wavebot_dev
 
 
 def test_a_record_shorter_than_one_period_is_refused():
-    from wectool.control import MonochromaticForce
-    from wectool.correction import run_observations
-    from wectool.errors import SceneError
+    from wectool.domain.signals import MonochromaticForce
+    from wectool.hybrid.correction import run_observations
+    from wectool.domain.errors import SceneError
 
     t = np.linspace(0, 1.0, 101)
     with pytest.raises(SceneError, match="shorter than one period"):

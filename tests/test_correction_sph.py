@@ -11,12 +11,13 @@ import numpy as np
 import pytest
 
 from wectool.cache import cached_sph
-from wectool.correction import correction_from_runs
-from wectool.metrics import harmonic_fit, index_of_agreement
-from wectool.model import FrequencyModel, scene_hydro
+from wectool.hybrid.correction import correction_from_runs
+from wectool.domain.metrics import harmonic_fit, index_of_agreement
+from wectool.fast.frequency import FrequencyModel
+from wectool.cache import scene_hydro
 from wectool.scene import load_scene, scene_from_dict
-from wectool.sph.wec import read_series
-from wectool.timedomain import Cummins
+from wectool.tanks.run import read_series
+from wectool.fast.cummins import Cummins
 from wectool.validation import references
 
 pytestmark = pytest.mark.slow
@@ -49,8 +50,8 @@ def correction(sph_cache):
     hydro = scene_hydro(fit[0])
     runs = []
     for s in fit:
-        rec = read_series(cached_sph(s, hydro, progress=False)[0])
-        runs.append({"time": rec["time"], "force": rec["pto_force"], "velocity": rec["heave_velocity"],
+        rec = read_series(cached_sph(s, progress=False)[0])
+        runs.append({"time": rec["time"], "force": rec["signal_force"], "velocity": rec["heave_velocity"],
                      "signal": s.force, "dp": DP})
     dev = fit[0].device
     return correction_from_runs(runs, FrequencyModel(dev, hydro).impedance, dev.hydrostatics().waterplane_area), hydro
@@ -65,7 +66,7 @@ def test_correction_moves_the_fast_model_toward_sph(correction):
     for row in corr.provenance["runs"]:
         assert row["zi_re"][0] > row["zi_bem_re"][0], row
 
-    sph = read_series(cached_sph(check, hydro, progress=False)[0])
+    sph = read_series(cached_sph(check, progress=False)[0])
     t = np.arange(0.0, DURATION, 0.01)
     z_sph = np.interp(t, sph["time"], sph["heave"])
     d1 = {}
@@ -91,7 +92,7 @@ def test_case149_closed_loop_against_published_and_corrected(correction):
     corr, _ = correction
     scene = load_scene(ROOT / "examples" / "case149_closed_loop.toml")
     hydro = scene_hydro(scene)
-    sph = read_series(cached_sph(scene, hydro, progress=False)[0])
+    sph = read_series(cached_sph(scene, progress=False)[0])
     f = 1.0 / scene.waves.period
     t0 = float(sph["attrs"]["comparison_start_s"])
     t = np.arange(t0, sph["time"][-1], 0.01)

@@ -11,9 +11,9 @@ import h5py
 import numpy as np
 import pytest
 
-from wectool.design import SweepSettings, design_sweep, evaluate_design, grid_points
+from wectool.hybrid.design import SweepSettings, design_sweep, evaluate_design, grid_points
 from wectool.validation import references
-from wectool.waves import group_velocity, jonswap, wavenumber
+from wectool.domain.waves import group_velocity, jonswap, wavenumber
 
 SETTINGS = dict(n_freq=12, panel_size=0.15, nk=12, nb=12)
 
@@ -50,7 +50,7 @@ def test_executors_give_identical_files(tmp_path):
 
 SCRIPT = """
 import sys
-from wectool.design import SweepSettings, design_sweep, grid_points
+from wectool.hybrid.design import SweepSettings, design_sweep, grid_points
 pts = grid_points(radius=[0.7, 0.8, 0.9, 1.0], wall_draft=[0.1, 0.2])
 s = SweepSettings(cache=sys.argv[2], n_freq=12, panel_size=0.15, nk=12, nb=12)
 design_sweep(pts, s, sys.argv[1], executor="serial", progress=False, flush_seconds=0.0)
@@ -80,7 +80,7 @@ def test_sweep_killed_and_resumed_matches_uninterrupted(tmp_path):
     pts = grid_points(radius=[0.7, 0.8, 0.9, 1.0], wall_draft=[0.1, 0.2])
     s = SweepSettings(cache=str(cache), n_freq=12, panel_size=0.15, nk=12, nb=12)
     calls = []
-    import wectool.design as design
+    import wectool.hybrid.design as design
 
     original = design.evaluate_design
 
@@ -116,8 +116,8 @@ def test_best_regular_wave_power_reaches_the_heave_absorption_limit(tmp_path):
 
 def test_changed_correction_is_a_different_sweep(tmp_path):
     """Resuming must not mix points computed with an older correction of the same file."""
-    from wectool.correction import ViscousCorrection
-    from wectool.errors import SceneError
+    from wectool.hybrid.correction import ViscousCorrection
+    from wectool.domain.errors import SceneError
 
     path = tmp_path / "corr.h5"
     ViscousCorrection([100.0], 0.0, 2.4).save(path)

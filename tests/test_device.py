@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wectool import MeshError, wavebot
-from wectool.meshfiles import read_mesh, write_gdf, write_mesh
+from wectool.domain.meshfiles import read_mesh, write_gdf, write_mesh
 from wectool.validation import references
 
 R, R_BOT, Z_WALL, DRAFT = 0.88, 0.35, -0.16, 0.53

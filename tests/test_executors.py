@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from wectool.executors import run_points
-from wectool.resultstore import ResultStore
+from wectool.domain.executors import run_points
+from wectool.domain.resultstore import ResultStore
 
 
 def damped_oscillator_peak(p):
@@ -53,7 +53,7 @@ def test_store_resumes_and_matches_uninterrupted(tmp_path):
             assert np.array_equal(a["results"][key][()], b["results"][key][()])
         assert b["done"][()].all()
 
-    from wectool.errors import SceneError
+    from wectool.domain.errors import SceneError
 
     with pytest.raises(SceneError, match="holds a different sweep"):
         ResultStore(tmp_path / "part.h5", params, meta={"case": 2})

@@ -8,11 +8,11 @@ import h5py
 import numpy as np
 import pytest
 
-from wectool.correction import describing_factor, fit_correction
-from wectool.errors import SceneError
-from wectool.hydro import HydroData
-from wectool.metrics import harmonic_fit
-from wectool.waves import IrregularWave, RegularWave, group_velocity, jonswap, wavelength, wavenumber
+from wectool.hybrid.correction import describing_factor, fit_correction
+from wectool.domain.errors import SceneError
+from wectool.domain.hydro import HydroData
+from wectool.domain.metrics import harmonic_fit
+from wectool.domain.waves import IrregularWave, RegularWave, group_velocity, jonswap, wavelength, wavenumber
 
 G = 9.81
 NAN, INF = math.nan, math.inf
@@ -290,32 +290,32 @@ class _NoMeminfo:
 def test_available_memory_warns_that_the_guard_is_off(monkeypatch, meminfo, reason):
     import sys
 
-    from wectool.sph import wec
+    from wectool.tanks import resources
 
     monkeypatch.setitem(sys.modules, "psutil", None)  # import psutil -> ImportError
-    monkeypatch.setattr(wec, "Path", _NoMeminfo(meminfo))
+    monkeypatch.setattr(resources, "Path", _NoMeminfo(meminfo))
     with pytest.warns(UserWarning, match=rf"{reason}.*memory guard of SPH runs is off"):
-        assert wec.available_memory() is None
+        assert resources.available_memory() is None
 
 
 def test_available_memory_reads_meminfo_without_psutil(monkeypatch):
     import sys
 
-    from wectool.sph import wec
+    from wectool.tanks import resources
 
     monkeypatch.setitem(sys.modules, "psutil", None)
-    monkeypatch.setattr(wec, "Path", _NoMeminfo("MemTotal: 100 kB\nMemAvailable:  2048 kB\n"))
-    assert wec.available_memory() == 2048 * 1024.0
+    monkeypatch.setattr(resources, "Path", _NoMeminfo("MemTotal: 100 kB\nMemAvailable:  2048 kB\n"))
+    assert resources.available_memory() == 2048 * 1024.0
 
 
 def test_sph_comparison_omits_amplitudes_of_a_window_shorter_than_a_period():
-    from wectool.sph.wec import compare
+    from wectool.hybrid.comparison import compare
 
     def records(duration):
         t = np.arange(0.0, duration, 0.01)
         z = 0.02 * np.sin(2 * np.pi * 0.6 * t)
         ts = types.SimpleNamespace(t=t, z=z, v=np.gradient(z, t), f_pto=0 * t, f_ext=100 * np.sin(2 * np.pi * 0.6 * t))
-        series = {"time": t, "heave": z, "heave_velocity": ts.v, "pto_force": ts.f_ext}
+        series = {"time": t, "heave": z, "heave_velocity": ts.v, "pto_force": ts.f_pto, "signal_force": ts.f_ext}
         return series, ts
 
     with pytest.warns(UserWarning, match="no harmonic amplitudes .*less than one period"):
@@ -323,4 +323,4 @@ def test_sph_comparison_omits_amplitudes_of_a_window_shorter_than_a_period():
     assert out["d1_z"] == pytest.approx(1.0) and not any(k.startswith("amplitude") for k in out)
     out = compare(*records(5.0), fixed=False, frequency=0.6)
     assert out["amplitude_z_sph"] == pytest.approx(0.02, rel=1e-3)
-    assert out["amplitude_pto_force_fast"] == pytest.approx(100.0, rel=1e-3)
+    assert out["amplitude_signal_force_fast"] == pytest.approx(100.0, rel=1e-3)

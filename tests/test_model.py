@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 
 from conftest import A_INF, analytic_k
-from wectool.control import MultisineForce, PIController
-from wectool.errors import SceneError
-from wectool.model import Correction, FrequencyModel
+from wectool.domain.signals import MultisineForce
+from wectool.domain.control import PIController
+from wectool.domain.errors import SceneError
+from wectool.fast.coefficients import Correction
+from wectool.fast.frequency import FrequencyModel
 from wectool.validation import references
-from wectool.waves import IrregularWave, group_velocity, wavenumber
+from wectool.domain.waves import IrregularWave, group_velocity, wavenumber
 
 CASE149 = PIController(3527.0, -1754.0)
 

@@ -2,7 +2,7 @@
 
 import itertools
 
-from wectool.plots import _labels_apart, _pyplot
+from wectool.domain.plots import _labels_apart, _pyplot
 
 
 def test_speed_accuracy_labels_do_not_overlap():

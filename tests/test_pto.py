@@ -3,8 +3,10 @@
 import numpy as np
 import pytest
 
-from wectool.control import MonochromaticForce, MultisineForce, PIController, TabulatedForce
-from wectool.errors import SceneError
+from wectool.domain.signals import MonochromaticForce, MultisineForce, TabulatedForce
+
+from wectool.domain.control import PIController
+from wectool.domain.errors import SceneError
 
 
 def test_pi_law_and_saturation():

@@ -14,13 +14,16 @@ import numpy as np
 import pytest
 
 from wectool import sph
-from wectool.atomicio import atomic_path, remove_stale
-from wectool.control.pto import PTO
-from wectool.errors import InstabilityError, SceneError
+from wectool.domain.atomicio import atomic_path, remove_stale
+from wectool.domain.forces import Force
+from wectool.domain.errors import InstabilityError, SceneError
 from wectool.scene import scene_from_dict
-from wectool.sph import wec
+from wectool.runners.sph import run_scene
+from wectool.tanks import resources
+from wectool.tanks.geometry import build_tank
+from wectool.tanks.options import options
 from wectool.sph.stability import check_step
-from wectool.timedomain import Cummins
+from wectool.fast.cummins import Cummins
 
 from sph_cases import tank_case
 
@@ -62,7 +65,7 @@ def test_nan_during_a_run_stops_it_at_that_step():
     assert e.value.cause == "nan" and 0.01 <= sim.t < 0.01 + 2 * sim.dt
 
 
-class _Poisoned(PTO):
+class _Poisoned(Force):
     """A prescribed force that turns NaN at t = 2 s."""
 
     def force(self, t, z=0.0, v=0.0):
@@ -79,7 +82,7 @@ def test_cummins_nan_forcing_is_reported(wavebot_device, analytic_wavebot_hydro)
 
 def test_cummins_divergent_open_loop_is_reported(wavebot_device, analytic_wavebot_hydro):
     """A free float pushed by 1e9 N leaves any sensible range (|z| > z_limit)."""
-    from wectool.control.pto import MonochromaticForce
+    from wectool.domain.signals import MonochromaticForce
 
     solver = Cummins(wavebot_device, analytic_wavebot_hydro, z_limit=10.0)
     with pytest.raises(InstabilityError) as e:
@@ -108,52 +111,52 @@ def test_available_memory_reads_the_system(monkeypatch):
     meminfo = dict(line.split(":", 1) for line in Path("/proc/meminfo").read_text().splitlines())
     expected = float(meminfo["MemAvailable"].split()[0]) * 1024.0
     total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    avail = wec.available_memory()
+    avail = resources.available_memory()
     assert 0 < avail <= total and avail == pytest.approx(expected, rel=0.05)
     monkeypatch.setitem(sys.modules, "psutil", None)  # import psutil raises ImportError
-    assert wec.available_memory() == pytest.approx(expected, rel=0.05)
+    assert resources.available_memory() == pytest.approx(expected, rel=0.05)
 
     def unreadable(self, *args, **kwargs):
         raise OSError("no access")
 
     monkeypatch.setattr(Path, "read_text", unreadable)
     with pytest.warns(UserWarning, match="the memory guard of SPH runs is off"):
-        assert wec.available_memory() is None
+        assert resources.available_memory() is None
 
 
 def test_particle_estimate_from_a_coarse_tank():
     scene = _scene({"dp": 0.15})
-    opts = wec.options(scene)
-    real = sum(wec.build_tank(scene, opts).particles)
-    assert wec.estimated_particles(scene, opts) == pytest.approx(real, rel=0.1)
+    opts = options(scene)
+    real = sum(build_tank(scene, opts).particles)
+    assert resources.estimated_particles(scene, opts) == pytest.approx(real, rel=0.1)
 
 
 def test_run_that_does_not_fit_is_refused_before_it_starts(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(wec, "available_memory", lambda: 50e6)
+    monkeypatch.setattr(resources, "available_memory", lambda: 50e6)
     scene = _scene({"dp": 0.3, "duration": 0.05, "threads": 1})
     with pytest.raises(SceneError, match=r"more than the 0.05 GB available.*sph.allow_large = true or --force") as e:
-        wec.run_scene(scene, tmp_path / "o", progress=False)
+        run_scene(scene, tmp_path / "o", progress=False)
     assert e.value.field == "sph.dp" and not (tmp_path / "o").exists()
     assert "GB of memory (0.05 GB available)" in capsys.readouterr().out
 
 
 def test_run_without_disk_for_its_checkpoints_is_refused(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(wec, "free_disk", lambda folder: 1e3)
+    monkeypatch.setattr(resources, "free_disk", lambda folder: 1e3)
     with pytest.raises(SceneError, match=r"checkpoints of \d+ particles need about [0-9.e+-]+ GB, more than the 1e-06 GB free") as e:
-        wec.run_scene(_scene({"dp": 0.3, "duration": 0.05, "threads": 1}), tmp_path / "o", progress=False)
+        run_scene(_scene({"dp": 0.3, "duration": 0.05, "threads": 1}), tmp_path / "o", progress=False)
     assert e.value.field == "--out" and not (tmp_path / "o").exists()
     assert "GB of disk for checkpoints (1e-06 GB free)" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("how", ["scene", "force"])
 def test_memory_guard_can_be_overridden(tmp_path, monkeypatch, how, analytic_wavebot_hydro):
-    monkeypatch.setattr(wec, "available_memory", lambda: 50e6)
+    monkeypatch.setattr(resources, "available_memory", lambda: 50e6)
     table = {"dp": 0.3, "duration": 0.03, "threads": 1, "every": 0.01}
     if how == "scene":
         table["allow_large"] = True
     before = numba.get_num_threads()
     try:
-        h5, png = wec.run_scene(_scene(table), tmp_path, analytic_wavebot_hydro, progress=False,
+        h5, png = run_scene(_scene(table), tmp_path, analytic_wavebot_hydro, progress=False,
                                 force=how == "force")
     finally:
         numba.set_num_threads(before)
@@ -161,7 +164,7 @@ def test_memory_guard_can_be_overridden(tmp_path, monkeypatch, how, analytic_wav
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with h5py.File(h5, "r") as f:  # the run went to its end, driven by 800 cos(2 pi 0.6 t) from rest
         t, z = f["time"][()], f["body/body/position"][:, 2]
-        v, force = f["body/body/velocity"][:, 2], f["body/body/pto_force"][:, 0]
+        v, force = f["body/body/velocity"][:, 2], f["body/body/signal_force"][:, 0]
     assert t[0] == 0.0 and t[-1] >= 0.03 and z[0] == 0.0 and v[0] == 0.0
     np.testing.assert_allclose(force, 800.0 * np.cos(2 * np.pi * 0.6 * t), rtol=1e-9)
     z_trapezoid = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
@@ -177,12 +180,12 @@ def test_memory_guard_can_be_overridden(tmp_path, monkeypatch, how, analytic_wav
 ])
 def test_sph_table_and_resolution_errors(table, waves, words):
     with pytest.raises(SceneError) as e:
-        wec.options(_scene(table, waves))
+        options(_scene(table, waves))
     assert words in str(e.value)
 
 
 def test_coarse_wave_height_warns(capsys):
-    wec.options(_scene({"dp": 0.1}, {"type": "regular", "height": 0.09, "period": 1.54}))
+    options(_scene({"dp": 0.1}, {"type": "regular", "height": 0.09, "period": 1.54}))
     assert "spans 0.9 particles" in capsys.readouterr().out
 
 
@@ -213,7 +216,7 @@ def test_temporaries_of_dead_writers_are_removed(tmp_path):
 
 
 def test_cummins_time_step_must_resolve_the_forcing(tmp_path):
-    from wectool.timedomain import check_time_step
+    from wectool.runners.cummins import check_time_step
 
     check_time_step(_scene(dt=0.05))  # 33 steps per period of 0.6 Hz
     with pytest.raises(SceneError, match=r"run.dt: 0.1 s gives 16.7 steps per period of the 0.6 Hz forcing") as e:

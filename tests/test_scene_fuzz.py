@@ -9,7 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from wectool.errors import SceneError
+from wectool.domain.errors import SceneError
 from wectool.scene import METHODS, SECTIONS, TESTS, load_scene, scene_from_dict
 
 KEYS = {

@@ -12,14 +12,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wectool.device import wavebot
-from wectool.errors import SceneError
+from wectool.domain.device import wavebot
+from wectool.domain.errors import SceneError
 from wectool.scene import scene_from_dict
-from wectool.sph import wec
+from wectool.runners.sph import run_scene
+from wectool.tanks.options import options
+from wectool.tanks.run import read_series
 from wectool.sph.axisymmetric import ring_masses
 from wectool.sph.bodies import RigidBody, hull_shape
 from wectool.sph.settings import Settings
-from wectool.sph.tank import calm_tank
+from wectool.tanks.geometry import calm_tank
 from wectool.validation import cases
 
 DP = 0.06
@@ -107,9 +109,9 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     +4.6, 0.0, -5.0, -4.6 % at r = 2, 2.5, 3, 3.5 m, k +4.5 %. The float's own damping (from
     its force) is ~20 % over B: the rest is dissipated at the hull, not radiated."""
     from wectool.bem import solve
-    from wectool.metrics import harmonic_fit
+    from wectool.domain.metrics import harmonic_fit
     from wectool.sph.output import Probe, sample
-    from wectool.waves import group_velocity, wavenumber
+    from wectool.domain.waves import group_velocity, wavenumber
 
     amp, f, duration, radii = 0.1, 0.6, 8.0, (2.0, 2.5, 3.0, 3.5)
     w, ramp = 2.0 * math.pi * f, 2.0 / f
@@ -143,7 +145,7 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
 
 @pytest.mark.parametrize("dp", [0.05, 0.04, 0.03, 0.025])
 def test_fluid_meets_the_hull_at_its_waterline_radius(dp):
-    """With dp rounded by waterline_dp (as wec does) the face between the hull's outer
+    """With dp rounded by waterline_dp (as the tanks do) the face between the hull's outer
     particle column and the fluid's first, just below the waterline, is the WaveBot's
     radius 0.88 m, to rounding: the SPH float has the device's waterplane area. The plain
     lattice at dp 0.05 m puts it at 0.90 m (A_wp 4.6 % too large)."""
@@ -199,7 +201,7 @@ def test_pressure_work_balances_between_real_rings(r_lo):
     velocities (bound 5e-4). Near the axis the pairs with the mirror images make energy
     (5.6e-3 of the pair power in this field), and :func:`pressure_work_imbalance` must give
     the runner's own rates' imbalance, real and mirror, to round-off."""
-    from wectool.sph.axisymmetric import pressure_work_imbalance
+    from wectool.sph.diagnostics import pressure_work_imbalance
     from wectool.sph.generator import Case, lattice
     from wectool.sph.runner import Simulation
 
@@ -232,12 +234,12 @@ def _scene(**extra):
 
 
 def test_mode_is_chosen_from_the_scene():
-    opts = wec.options(_scene())
+    opts = options(_scene())
     assert opts.axisymmetric and opts.settings(1.5).dim == 2 and opts.coefh == 1.5
-    assert not wec.options(_scene(sph={"mode": "3d"})).axisymmetric
-    assert not wec.options(_waves()).axisymmetric
+    assert not options(_scene(sph={"mode": "3d"})).axisymmetric
+    assert not options(_waves()).axisymmetric
     with pytest.raises(SceneError, match="sph.mode: 'axisymmetric' is not possible: .*waves"):
-        wec.options(_waves(sph={"mode": "axisymmetric"}))
+        options(_waves(sph={"mode": "axisymmetric"}))
 
 
 def _waves(**extra):
@@ -250,13 +252,13 @@ def _waves(**extra):
 
 def test_bad_mode_is_refused():
     with pytest.raises(SceneError, match="sph.mode: 'wedge' is not allowed"):
-        wec.options(_scene(sph={"mode": "wedge"}))
+        options(_scene(sph={"mode": "wedge"}))
     with pytest.raises(SceneError, match="sph.axisymmetric"):
         Settings(dim=3, axisymmetric=True)
 
 
 def _scene_run(tmp_path, name, **tables):
-    """Run a WaveBot calm-water scene through wectool.sph.wec.run_scene; returns the series."""
+    """Run a WaveBot calm-water scene through wectool.runners.sph.run_scene; returns the series."""
     raw = {"scene": {"name": name, "test": "forced_radiation", "method": "sph"},
            "device": {"preset": "wavebot"}, "tank": {"depth": 1.5},
            "force": {"signal": "monochromatic", "amplitude": 800.0, "frequency": 0.6},
@@ -266,8 +268,8 @@ def _scene_run(tmp_path, name, **tables):
             raw.pop(table, None)
         else:
             raw.setdefault(table, {}).update(values)
-    wec.run_scene(scene_from_dict(raw), tmp_path, progress=False)
-    return wec.read_series(tmp_path / f"{name}_sph.h5")
+    run_scene(scene_from_dict(raw), tmp_path, progress=False)
+    return read_series(tmp_path / f"{name}_sph.h5")
 
 
 def test_float_released_at_design_draft_stays(tmp_path):
@@ -295,15 +297,15 @@ def test_free_decay_period_matches_linear_model(tmp_path):
     """Released 0.05 m high, the float's decay period is within 5 % of the linear model's
     (Cummins with the BEM coefficients, the same crossing analysis); at dp 0.0489 m (0.05
     rounded to the waterline) it is 2.4 % long (1.656 s against 1.617 s)."""
-    from wectool.model import scene_hydro
-    from wectool.sph.wec import fast_prediction
+    from wectool.cache import scene_hydro
+    from wectool.hybrid.comparison import fast_prediction
 
     raw = {"scene": {"name": "decay", "test": "free_decay", "method": "sph"}, "device": {"preset": "wavebot"},
            "tank": {"depth": 1.5}, "run": {"duration": 8.0, "dt": 0.005, "initial_heave": 0.05},
            "sph": {"dp": 0.05, "every": 0.005}}
     scene = scene_from_dict(raw)
-    wec.run_scene(scene, tmp_path, progress=False)
-    s = wec.read_series(tmp_path / "decay_sph.h5")
+    run_scene(scene, tmp_path, progress=False)
+    s = read_series(tmp_path / "decay_sph.h5")
     fast = fast_prediction(scene, s["time"], scene_hydro(scene))
 
     def period(t, z):
@@ -354,7 +356,7 @@ def _case130_series(settings, duration, radii=(1.5, 2.0)):
     before the trim, and its weight) [N]."""
     from wectool.scene import load_scene
     from wectool.sph.output import Probe, sample
-    from wectool.sph.tank import radiation_tank
+    from wectool.tanks.geometry import radiation_tank
 
     scene = load_scene(CASE130)
     tank = radiation_tank(scene.device, settings, forces=(scene.force,), plan=14.4, side_damping=2.4,
@@ -405,7 +407,7 @@ def axi_and_3d():
 
 def _late_amplitude(t, x):
     """Amplitude at the 0.6 Hz forcing of x(t) over the second half of the record."""
-    from wectool.metrics import harmonic_fit
+    from wectool.domain.metrics import harmonic_fit
 
     late = t > t[-1] / 2
     return abs(harmonic_fit(t[late], x[late], 0.6))
@@ -433,7 +435,7 @@ def test_force_matches_3d_quarter_domain(axi_and_3d):
 def test_motion_matches_3d_quarter_domain(axi_and_3d):
     """Heave z and v from 0.5 s, axisymmetric vs 3D quarter domain at the same dp and h:
     index of agreement d1 >= 0.98."""
-    from wectool.metrics import index_of_agreement
+    from wectool.domain.metrics import index_of_agreement
 
     (t, za, va, _), (_, zb, vb, _) = axi_and_3d["axi"], axi_and_3d["3d"]
     d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
@@ -472,7 +474,7 @@ def test_run_matches_stored_3d_quarter_domain(n_rz, n_3d):
     dp (n_rz = n_3d), and (18, 12) the r-z float at dp 0.0489 m, where its heave
     has converged (d1_z 0.996 against dp 0.0303 m), against the finer stored 3D run. The two
     stored 3D runs (n = 11 and 12) agree with each other at d1_z 0.987."""
-    from wectool.metrics import index_of_agreement
+    from wectool.domain.metrics import index_of_agreement
 
     ref = np.loadtxt(_quarter_reference(n_3d), delimiter=",").T
     rows, _ = _case130_series(_preset_settings(0.88 / n_rz), ref[0, -1])

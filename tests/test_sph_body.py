@@ -1,6 +1,6 @@
 """SPH rigid bodies: hull particles, rigid-body integration with the PTO, hydrostatics.
 
-References: exact hull geometry (wectool.hull), closed-form rigid-body motion (free fall,
+References: exact hull geometry (wectool.domain.hull), closed-form rigid-body motion (free fall,
 mass on a spring, a driven mass), Archimedes (rho g V on a fixed body; a float at its design
 draft stays there).
 """
@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 import wectool
-from wectool.control import MonochromaticForce, PIController
+from wectool.domain.signals import MonochromaticForce
+from wectool.domain.control import PIController
 from wectool.sph import Box, Case, Settings, Simulation, fluid_fill, layers_for, solid_layers, tank
 from wectool.sph.bodies import RigidBody, hull_layers, hull_shape, rotation, rotation_vector
-from wectool.sph.tank import calm_tank, compressed_height, uncompressed_height
+from wectool.tanks.geometry import calm_tank, compressed_height, uncompressed_height
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -97,7 +98,7 @@ def test_free_fall_is_exact():
 
 def test_closed_loop_spring_pto_and_record(tmp_path):
     """M z'' = -M g + k z (PI law, k < 0): z = z_eq (1 - cos(w t)), z_eq = -M g/|k|."""
-    from wectool.sph.wec import Recorder, read_series
+    from wectool.tanks.run import Recorder, read_series
 
     mass, w = 1.5, 2 * math.pi / 0.15
     pto = PIController(k_pto=-mass * w**2, b_pto=0.0)
@@ -200,8 +201,8 @@ def test_wavebot_stays_at_design_draft():
     mass) in the quarter-domain radiation tank at the quick preset keeps its mean heave over
     5 s within dp/2 of the design position. The particle hull is not ballasted here: at dp
     0.1 m it carries ~5 % more than the weight, which lifts the float by ~0.2 dp."""
-    from wectool.sph.tank import radiation_tank
-    from wectool.sph.wec import PRESETS
+    from wectool.tanks.geometry import radiation_tank
+    from wectool.tanks.options import PRESETS
 
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     quick = PRESETS["quick"]

@@ -154,7 +154,7 @@ def test_time_series_and_snapshots(tmp_path):
 
 
 def test_settings_errors():
-    from wectool.errors import SceneError
+    from wectool.domain.errors import SceneError
 
     with pytest.raises(SceneError, match="sph.boundary"):
         sph.Settings(boundary="free")

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from wectool.metrics import index_of_agreement
+from wectool.domain.metrics import index_of_agreement
 from wectool.validation import cases
 
 

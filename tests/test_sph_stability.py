@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from wectool import sph
-from wectool.errors import InstabilityError
+from wectool.domain.errors import InstabilityError
 from wectool.sph.stability import check_step
 
 from sph_cases import dambreak_case, tank_case

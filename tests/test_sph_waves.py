@@ -10,14 +10,13 @@ import numba
 import numpy as np
 import pytest
 
-from wectool.errors import SceneError
+from wectool.domain.errors import SceneError
 from wectool.sph.damping import DampingZone, Slope, beach, damp_velocities
 from wectool.sph.particles import Particles
 from wectool.sph.reflection import harmonic, reflection_regular, reflection_spectral, separate
-from wectool.sph.wavemaker import (Components, Piston, evanescent_wavenumbers, gauge_transfer,
-                                   stroke_ratio)
+from wectool.sph.wavemaker import Components, Piston, evanescent_wavenumbers, gauge_transfer, stroke_ratio
 from wectool.validation import cases
-from wectool.waves import IrregularWave, RegularWave, wavenumber
+from wectool.domain.waves import IrregularWave, RegularWave, wavenumber
 
 
 @pytest.fixture

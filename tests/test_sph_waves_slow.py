@@ -20,11 +20,11 @@ import numba
 import numpy as np
 import pytest
 
-from wectool.sph.flume import flume
+from wectool.tanks.flume import flume
 from wectool.sph.output import Probe
 from wectool.sph.settings import Settings
 from wectool.sph.wavemaker import Components
-from wectool.waves import RegularWave, group_velocity, wavenumber
+from wectool.domain.waves import RegularWave, group_velocity, wavenumber
 
 pytestmark = pytest.mark.slow
 

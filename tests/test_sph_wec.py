@@ -12,7 +12,9 @@ import pytest
 import wectool
 from wectool.scene import scene_from_dict
 from wectool.validation import references
-from wectool.sph.wec import AXISYMMETRIC_PRESETS, PRESETS, options, read_series, run_scene
+from wectool.tanks.options import AXISYMMETRIC_PRESETS, PRESETS, options
+from wectool.tanks.run import read_series
+from wectool.runners.sph import run_scene
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -97,11 +99,12 @@ def test_run_scene_writes_series_and_plot(tmp_path, analytic_wavebot_hydro, mode
     mass, g, f0, w = 858.0, 9.81, 800.0, 2 * math.pi * 0.6
     trim = s["attrs"]["trim_body"]
     assert t[0] == 0.0 and t[-1] >= 0.06 - 1e-9 and len(t) > 10
-    np.testing.assert_allclose(s["pto_force"], f0 * np.cos(w * t), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(s["signal_force"], f0 * np.cos(w * t), rtol=1e-12, atol=1e-9)
+    assert np.all(s["pto_force"] == 0.0)  # no PTO law: the 800 N is a prescribed signal
     np.testing.assert_allclose(z, np.r_[0.0, np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))],
                                rtol=0, atol=1e-12 * np.abs(z).max())
     np.testing.assert_allclose(s["position"][:, 2], z, rtol=0, atol=1e-12)
-    accel = (fz + s["pto_force"] + trim - mass * g) / mass
+    accel = (fz + s["signal_force"] + trim - mass * g) / mass
     momentum = np.r_[0.0, np.cumsum(0.5 * (accel[1:] + accel[:-1]) * np.diff(t))]
     assert np.abs(v - momentum).max() < 0.1 * f0 / mass * t[-1], np.abs(v - momentum).max()
     assert v[-1] > 0.0  # 800 N up from rest
@@ -154,7 +157,7 @@ def test_wave_tank_layout_follows_the_study():
     mirror planes at y = 0 and y = width/2, transverse strip and beach damping."""
     from wectool.sph import Settings
     from wectool.sph.damping import DampingZone
-    from wectool.sph.tank import wave_tank
+    from wectool.tanks.geometry import wave_tank
     from wectool.sph.wavemaker import Piston
 
     scene = wectool.load_scene(EXAMPLES / "case149_closed_loop.toml")

@@ -8,11 +8,11 @@ import h5py
 import numpy as np
 import pytest
 
-from wectool.errors import SceneError
+from wectool.domain.errors import SceneError
 from wectool.scene import scene_from_dict
-from wectool.study import run_study, study_options
+from wectool.runners.study import run_study, study_options
 from wectool.validation import references
-from wectool.waves import group_velocity, jonswap, wavenumber
+from wectool.domain.waves import group_velocity, jonswap, wavenumber
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
 
@@ -108,6 +108,6 @@ def test_full_study_report(tmp_path):
     text = report.read_text()
     for png in ("impedance.png", "gains_BEM.png", "gains_corrected.png", "sweep.png", "speed_accuracy.png"):
         assert png in text
-    from wectool.correction import ViscousCorrection
+    from wectool.hybrid.correction import ViscousCorrection
 
     assert ViscousCorrection.load(tmp_path / "correction.h5").b_f(1.0) > 0

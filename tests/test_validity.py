@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from conftest import A_INF, analytic_k
-from wectool.model import Correction
-from wectool.validity import validity_map
+from wectool.fast.coefficients import Correction
+from wectool.hybrid.validity import validity_map
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +39,7 @@ def test_saved_map_and_figure(vmap, tmp_path, wavebot_device):
     import h5py
     import matplotlib.image
 
-    from wectool import plots
+    from wectool.domain import plots
 
     with h5py.File(vmap.save(tmp_path / "v.h5"), "r") as f:
         assert f.attrs["dp"] == 0.02 and f.attrs["threshold"] == vmap.threshold
@@ -60,8 +60,8 @@ def test_saved_map_and_figure(vmap, tmp_path, wavebot_device):
 def test_linear_range_is_the_vertical_wall():
     """The WaveBot's waterplane area is constant from the deck awash (0.2 m freeboard) to
     the top of the cone (the wall reaches 0.16 m below the waterline)."""
-    from wectool.device import wavebot
-    from wectool.validity import linear_heave_range, linear_validity_warning
+    from wectool.domain.device import wavebot
+    from wectool.hybrid.validity import linear_heave_range, linear_validity_warning
 
     dev = wavebot()
     lo, hi = linear_heave_range(dev)

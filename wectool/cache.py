@@ -7,9 +7,11 @@ can share one cache.
 
 SPH: the key hashes the resolved scene dict (less where its output goes and the tables
 that do not change the run), the hull geometry and the force's spectrum, the resolved
-[sph] settings, the wectool version and the source of wectool.sph (so an edited solver
-never reuses an old run). A run is written into a temporary folder that is renamed into
-place only when it finished, so a crashed run is never reused.
+[sph] settings, the wectool version and the source of wectool.sph and wectool.tanks (so an
+edited solver or tank never reuses an old run). A run is written into a temporary folder
+that is renamed into place only when it finished, so a crashed run is never reused.
+
+``scene_hydro`` gives a scene its HydroData: a file, or the BEM through the cache.
 
 The caches live in ``$WECTOOL_CACHE`` (default ``~/.cache/wectool``), in bem/ and sph/.
 """
@@ -31,8 +33,8 @@ def cache_dir() -> Path:
 
 
 def bem_key(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), **mesh_options) -> str:
-    from . import __version__
-    from .bem import SOLVER_VERSION
+    from wectool import __version__
+    from wectool.bem import SOLVER_VERSION
 
     h = hashlib.sha256()
     hull = device.hull
@@ -52,8 +54,8 @@ def bem_key(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), **m
 def cached_bem(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), cache: Path | None | bool = None,
                **mesh_options):
     """``wectool.bem.solve`` through the disk cache; ``cache=False`` bypasses it."""
-    from .bem import solve
-    from .hydro import HydroData
+    from wectool.bem import solve
+    from wectool.domain.hydro import HydroData
 
     if cache is False:
         return solve(device, omega, depth=depth, dofs=dofs, headings=headings, **mesh_options)
@@ -77,9 +79,12 @@ _NOT_IN_SPH_KEY = {"study": None, "correction": None, "run": ("output",), "scene
 
 
 def _sph_code_hash() -> str:
+    """Hash of the SPH engine's and the tank builders' source: an edited solver or tank never
+    reuses an old run."""
     h = hashlib.sha256()
-    for f in sorted((Path(__file__).parent / "sph").glob("*.py")):
-        h.update(f.name.encode())
+    root = Path(__file__).parent
+    for f in sorted([*(root / "sph").glob("*.py"), *(root / "tanks").glob("*.py")]):
+        h.update(f"{f.parent.name}/{f.name}".encode())
         h.update(f.read_bytes())
     return h.hexdigest()
 
@@ -88,8 +93,8 @@ def sph_key(scene) -> str:
     """Cache key of an SPH run of ``scene`` (see the module doc)."""
     from dataclasses import asdict
 
-    from . import __version__
-    from .sph.wec import options
+    from wectool import __version__
+    from wectool.tanks.options import options
 
     raw = {}
     for table, value in scene.raw.items():
@@ -111,10 +116,10 @@ def sph_key(scene) -> str:
 
 
 def cached_sph(scene, hydro=None, cache: Path | None = None, progress: bool = True) -> tuple[Path, bool]:
-    """``wectool.sph.wec.run_scene`` through the disk cache: (the run's HDF5, reused?)."""
+    """``wectool.runners.sph.run_scene`` through the disk cache: (the run's HDF5, reused?)."""
     import shutil
 
-    from .sph import wec
+    from wectool.tanks.run import run_tank
 
     folder = (Path(cache) if cache is not None else cache_dir() / "sph") / sph_key(scene)
     h5 = folder / f"{scene.name}_sph.h5"
@@ -123,7 +128,9 @@ def cached_sph(scene, hydro=None, cache: Path | None = None, progress: bool = Tr
     tmp = folder.with_name(f"{folder.name}.tmp{os.getpid()}")
     shutil.rmtree(tmp, ignore_errors=True)
     try:
-        wec.run_scene(scene, tmp, hydro, progress=progress)
+        run = run_tank(scene, tmp, progress=progress)
+        if run.failure is not None:
+            raise run.failure
         folder.parent.mkdir(parents=True, exist_ok=True)
         try:
             os.replace(tmp, folder)
@@ -133,3 +140,13 @@ def cached_sph(scene, hydro=None, cache: Path | None = None, progress: bool = Tr
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return h5, False
+
+
+def scene_hydro(scene, hydro_file=None):
+    """HydroData for a scene: ``hydro_file`` if given, else the BEM through the disk cache
+    over the scene's [bem] band at its depth."""
+    from wectool.domain.hydro import HydroData
+
+    if hydro_file is not None:
+        return HydroData.load(hydro_file)
+    return cached_bem(scene.device, scene.bem.omega, depth=scene.depth, **scene.bem.mesh_options(scene.device.hull))

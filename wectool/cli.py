@@ -9,12 +9,12 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import __version__
-from .errors import InstabilityError, Interrupted, SceneError
+from wectool import __version__
+from wectool.domain.errors import InstabilityError, Interrupted, SceneError
 
 
 def _cmd_info(args) -> int:
-    from .scene import load_scene
+    from wectool.scene import load_scene
 
     scene = load_scene(args.scene)
     print(format_scene(scene))
@@ -51,20 +51,11 @@ def format_scene(scene) -> str:
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
 
 
-# `wectool run`: scene method -> (module, function(scene, out, hydro) -> written paths,
-# the name stem of its files <out>/<scene>_<stem>.h5 and .png).
-RUNNERS = {
-    "frequency": ("wectool.model", "run_scene", "frequency"),
-    "cummins": ("wectool.timedomain", "run_scene", "cummins"),
-    "sph": ("wectool.sph.wec", "run_scene", "sph"),
-}
-
-
 def _scene_and_out(args):
     """The scene and the output folder (--out, else the scene's run.output)."""
     from pathlib import Path
 
-    from .scene import load_scene
+    from wectool.scene import load_scene
 
     scene = load_scene(args.scene)
     out = Path(args.out) if args.out else Path(scene.run.output)
@@ -74,26 +65,25 @@ def _scene_and_out(args):
 
 
 def _cmd_run(args) -> int:
-    import importlib
+    from wectool.runners import METHODS
 
     scene, out = _scene_and_out(args)
     if args.method:
         import dataclasses
 
         scene = dataclasses.replace(scene, method=args.method)
-    if scene.method not in RUNNERS:
-        raise SceneError("scene.method", f"{scene.method!r} cannot be run here; `wectool run` knows {sorted(RUNNERS)}")
-    module, func, stem = RUNNERS[scene.method]
+    if scene.method not in METHODS:
+        raise SceneError("scene.method", f"{scene.method!r} cannot be run here; `wectool run` knows {sorted(METHODS)}")
     if args.resume and scene.method != "sph":
         raise SceneError("--resume", f"only SPH runs keep checkpoints; a {scene.method} run is simply run again")
-    check_outputs(scene, out, stem, args.overwrite, args.resume)
+    check_outputs(scene, out, scene.method, args.overwrite, args.resume)
     hydro = None
     if args.hydro:
-        from .model import scene_hydro
+        from wectool.cache import scene_hydro
 
         hydro = scene_hydro(scene, args.hydro)
     kwargs = {"resume": args.resume, "force": args.force} if scene.method == "sph" else {}
-    for path in getattr(importlib.import_module(module), func)(scene, out, hydro, **kwargs):
+    for path in METHODS[scene.method](scene, out, hydro, **kwargs):
         print(f"wrote {path}")
     return 0
 
@@ -124,9 +114,9 @@ def refuse_existing(paths, overwrite: bool) -> None:
 
 
 def _cmd_gains(args) -> int:
-    from . import plots
-    from .model import scene_hydro
-    from .sweep import scene_gain_study
+    from wectool.domain import plots
+    from wectool.cache import scene_hydro
+    from wectool.fast.gains import scene_gain_study
 
     scene, out = _scene_and_out(args)
     check_grid(args)
@@ -159,7 +149,7 @@ def _cmd_bem(args) -> int:
 
     from tqdm import tqdm
 
-    from . import bem
+    from wectool import bem
 
     scene, out = _scene_and_out(args)
     s = scene.bem
@@ -177,15 +167,15 @@ def _cmd_bem(args) -> int:
 
 
 def _cmd_study(args) -> int:
-    from .study import run_study
+    from wectool.runners.study import run_study
 
     run_study(args.scene, out=args.out, sph=not args.no_sph, overwrite=args.overwrite)
     return 0
 
 
 def _cmd_correct(args) -> int:
-    from .correct import run_correction
-    from .scene import load_scene
+    from wectool.runners.correct import run_correction
+    from wectool.scene import load_scene
 
     run_correction(load_scene(args.scene), out=args.out, progress=not args.quiet)
     return 0
@@ -194,10 +184,10 @@ def _cmd_correct(args) -> int:
 def _cmd_validity(args) -> int:
     import numpy as np
 
-    from .correction import ViscousCorrection
-    from .model import Correction
-    from .sph.wec import options
-    from .validity import scene_validity
+    from wectool.hybrid.correction import ViscousCorrection
+    from wectool.fast.coefficients import Correction
+    from wectool.tanks.options import options
+    from wectool.hybrid.validity import scene_validity
 
     scene, out = _scene_and_out(args)
     corr = ViscousCorrection.load(args.correction) if args.correction else Correction(b_f=args.b_f, cd=args.cd)
@@ -261,7 +251,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="output folder (default: the scene's run.output)")
     p.add_argument("--hydro", help="HydroData HDF5 file to use instead of running the BEM")
-    p.add_argument("--method", choices=sorted(RUNNERS), help="run with this method instead of the scene's")
+    p.add_argument("--method", choices=("cummins", "frequency", "sph"),  # the keys of wectool.runners.METHODS
+                   help="run with this method instead of the scene's")
     p.add_argument("--overwrite", action="store_true", help="replace the files of an earlier run of the scene")
     p.add_argument("--resume", action="store_true", help="SPH: continue an interrupted run from its checkpoint")
     p.add_argument("--force", action="store_true", help="SPH: run even if the memory estimate exceeds the free memory")

@@ -1,7 +1,7 @@
 """Scene files (TOML): one scene = device + PTO/force + test + waves + tank + method.
 
 A scene says only what it needs; every field is validated on load and a bad one raises
-:class:`~wectool.errors.SceneError` naming the file, the field, the value and what is
+:class:`~wectool.domain.errors.SceneError` naming the file, the field, the value and what is
 allowed. Sections and keys (defaults in brackets)::
 
     [scene]  name, test = free_decay | forced_radiation | fixed_body_waves |
@@ -18,9 +18,9 @@ allowed. Sections and keys (defaults in brackets)::
     [tank]   depth [m] or "inf" [inf]
     [bem]    f_min [0.2], f_max [1.2] Hz, n_freq [51], panel_size [0.05 m], lid [true]
     [run]    duration [s], dt [0.01 s], ramp_time [0 s], initial_heave [0 m], output [runs/NAME]
-    [sph]    free-form; validated by the SPH tank builder (wectool.sph.wec)
-    [study]  free-form; validated by the design study (wectool.study)
-    [correction] free-form; validated by ``wectool correct`` (wectool.correct)
+    [sph]    free-form; validated by the SPH tank builder (wectool.tanks.run)
+    [study]  free-form; validated by the design study (wectool.runners.study)
+    [correction] free-form; validated by ``wectool correct`` (wectool.runners.correct)
 """
 
 from __future__ import annotations
@@ -32,11 +32,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .control import MonochromaticForce, MultisineForce, PIController, TabulatedForce
-from .device import DOF_NAMES, Device, wavebot
-from .errors import SceneError, check_range
-from .hull import AxisymmetricHull
-from .waves import IrregularWave, RegularWave
+from wectool.domain.signals import MonochromaticForce, MultisineForce, TabulatedForce
+
+from wectool.domain.control import PIController
+from wectool.domain.device import DOF_NAMES, Device, wavebot
+from wectool.domain.errors import SceneError, check_range
+from wectool.domain.hull import AxisymmetricHull
+from wectool.domain.waves import IrregularWave, RegularWave
 
 TESTS = ("free_decay", "forced_radiation", "fixed_body_waves", "moving_body_waves")
 METHODS = ("bem", "frequency", "cummins", "sph")
@@ -251,7 +253,7 @@ def _device(d: _Table, base: Path) -> Device:
         if kind == "profile":
             hull = AxisymmetricHull(_numeric_array("device.profile", d.data["profile"]), name=d.text("name", "profile hull"))
         else:
-            from .meshfiles import read_mesh
+            from wectool.domain.meshfiles import read_mesh
 
             hull = read_mesh(base / d.text("mesh"))
         mass = d.required("mass", 0.0, low_open=True)

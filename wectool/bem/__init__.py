@@ -5,7 +5,7 @@ SI units, z up, still water at z = 0, waves in +x, complex amplitudes of exp(+i*
     hd = wectool.bem.solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,),
                            panel_size=..., n_theta=..., lid=True, symmetry=True)
 
-returns a :class:`wectool.hydro.HydroData`. Modules: :mod:`.mesh` (panels from the hull),
+returns a :class:`wectool.domain.hydro.HydroData`. Modules: :mod:`.mesh` (panels from the hull),
 :mod:`.green` (Green functions and panel integrals), :mod:`.solver` (radiation and
 diffraction, block-circulant symmetry reduction).
 """
@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from ..device import DOF_NAMES
-from ..errors import SceneError
+from wectool.domain.device import DOF_NAMES
+from wectool.domain.errors import SceneError
 
 __all__ = ["solve", "panel_mesh", "summary", "heave_resonance", "hydrostatic_stiffness", "SOLVER_VERSION"]
 
@@ -26,7 +26,7 @@ SOLVER_VERSION = 1  # bump when results change, so that caches keyed on it are i
 
 
 def panel_mesh(hull, **options):
-    from .mesh import panel_mesh as _pm
+    from wectool.bem.mesh import panel_mesh as _pm
 
     return _pm(hull, **options)
 
@@ -44,9 +44,9 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
     the lid is placed no deeper than 0.3/K_max and its rings are no wider than 0.7/K_max.
     Constant panels need K*panel_size below about 0.5 near the surface for accuracy.
     """
-    from ..hydro import HydroData
-    from .mesh import panel_mesh as _pm
-    from .solver import Problem
+    from wectool.domain.hydro import HydroData
+    from wectool.bem.mesh import panel_mesh as _pm
+    from wectool.bem.solver import Problem
 
     t0 = time.perf_counter()
     omega = np.atleast_1d(np.asarray(omega, dtype=float))

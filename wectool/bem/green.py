@@ -344,7 +344,7 @@ def finite_depth_fit(omega: float, depth: float, g: float = 9.81):
     beta = h and b_j = h * _BT[j] depend on the depth only, so basis integrals can be reused
     across frequencies. The weighted least-squares fit uses a fixed pseudo-inverse.
     """
-    from ..waves import wavenumber
+    from wectool.domain.waves import wavenumber
 
     h = depth
     nu = omega**2 / g
@@ -453,7 +453,7 @@ def john_series(R, z, zeta, omega, depth, g=9.81, n_terms=200):
     from scipy.optimize import brentq
     from scipy.special import j0 as J0, k0 as K0, y0 as Y0
 
-    from ..waves import wavenumber
+    from wectool.domain.waves import wavenumber
 
     h = depth
     nu = omega**2 / g

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import MeshError, SceneError
-from ..hull import AxisymmetricHull, MeshHull
+from wectool.domain.errors import MeshError, SceneError
+from wectool.domain.hull import AxisymmetricHull, MeshHull
 
 
 def _quad_gauss(v, order):

@@ -12,14 +12,13 @@ Entry point for the tank builder::
     sim.run(5.0, output="run.h5", every=0.01)
 """
 
-from .boundaries import PrescribedMotion
-from . import tank as tanks  # the tank builders, imported before `tank` (the generator's walls)
-from .generator import Box, Case, Cylinder, Mesh, fluid_fill, layers_for, lattice, solid_layers, tank
-from .neighbours import Periodic, Symmetry
-from .output import Probe
-from .particles import Particles
-from .runner import Simulation
-from .settings import DAMBREAK_COEFH, WEC_COEFH, Settings
+from wectool.sph.boundaries import PrescribedMotion
+from wectool.sph.generator import Box, Case, Cylinder, Mesh, fluid_fill, layers_for, lattice, solid_layers, tank
+from wectool.sph.neighbours import Periodic, Symmetry
+from wectool.sph.output import Probe
+from wectool.sph.particles import Particles
+from wectool.sph.runner import Simulation
+from wectool.sph.settings import DAMBREAK_COEFH, WEC_COEFH, Settings
 
 
 def run(case: Case, settings: Settings, t_end: float, **kwargs) -> Simulation:
@@ -32,4 +31,4 @@ def run(case: Case, settings: Settings, t_end: float, **kwargs) -> Simulation:
 
 __all__ = ["Settings", "Case", "Simulation", "run", "Box", "Cylinder", "Mesh", "fluid_fill",
            "solid_layers", "tank", "layers_for", "lattice", "Periodic", "Symmetry", "Probe",
-           "PrescribedMotion", "Particles", "WEC_COEFH", "DAMBREAK_COEFH", "tanks"]
+           "PrescribedMotion", "Particles", "WEC_COEFH", "DAMBREAK_COEFH"]

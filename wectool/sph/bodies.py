@@ -3,7 +3,7 @@
 A body is one boundary group: lattice particles inside its hull, within the boundary
 thickness of the surface, each with the mDBC ghost vector to its mirror image across the
 hull surface (the interface is the geometric hull). Its mass, centre of gravity and
-inertia come from the :class:`~wectool.device.Device`, never from the particles.
+inertia come from the :class:`~wectool.domain.device.Device`, never from the particles.
 
 Dynamics (SI, z up, world frame). The fluid force and moment on the body are the sums
 over its particles k of the fluid-interaction accelerations (gravity excluded),
@@ -41,10 +41,10 @@ from typing import Callable
 
 import numpy as np
 
-from ..device import DOF_NAMES, Device
-from ..errors import SceneError
-from ..hull import AxisymmetricHull, MeshHull
-from .generator import solid_layers
+from wectool.domain.device import DOF_NAMES, Device
+from wectool.domain.errors import SceneError
+from wectool.domain.hull import AxisymmetricHull, MeshHull
+from wectool.sph.generator import solid_layers
 
 
 # --- the hull as a particle-generator shape ---------------------------------------------
@@ -114,7 +114,7 @@ def hull_shape(hull, offset=(0.0, 0.0, 0.0)):
     if isinstance(hull, MeshHull):
         import trimesh
 
-        from .generator import Mesh
+        from wectool.sph.generator import Mesh
 
         if not hull.closed:
             raise SceneError("device.mesh", "an SPH body needs a closed hull mesh (with its deck); "
@@ -125,7 +125,7 @@ def hull_shape(hull, offset=(0.0, 0.0, 0.0)):
 
 def shape_bounds(shape):
     """(lo, hi) corners [m] of a generator shape's bounding box."""
-    from .generator import _bbox  # Box, Cylinder, Mesh, or a shape with bounds()
+    from wectool.sph.generator import _bbox  # Box, Cylinder, Mesh, or a shape with bounds()
 
     return _bbox(shape)
 
@@ -244,6 +244,16 @@ class RigidBody:
         v = self.heave_velocity if v is None else v
         return float(sum(float(np.asarray(f.force(t, z, v))) for f in self.forces))
 
+    def pto_force(self, t: float) -> float:
+        """Sum of the closed-loop (PTO) heave forces [N] at time t and the current heave state."""
+        return float(sum(float(np.asarray(f.force(t, self.heave, self.heave_velocity)))
+                         for f in self.forces if f.closed_loop))
+
+    def signal_force(self, t: float) -> float:
+        """Sum of the prescribed (open-loop) heave forces [N] at time t."""
+        return float(sum(float(np.asarray(f.force(t, self.heave, self.heave_velocity)))
+                         for f in self.forces if not f.closed_loop))
+
     def accelerations(self, t: float):
         """(dV/dt, dW/dt) [m/s^2, rad/s^2] at time t from the current fluid load."""
         f = self.fluid_force / self.fraction
@@ -336,7 +346,7 @@ class RigidBody:
         """Motion state, the symplectic predictor's saved start of step, the attached
         ghost vectors, and the state of any external force that has one (the PI
         controller and the prescribed signals have none: they are functions of t, z, v)."""
-        from .checkpoint import attrs_state
+        from wectool.sph.checkpoint import attrs_state
 
         out = attrs_state(self, self.STATE)
         if self._saved is not None:
@@ -345,7 +355,7 @@ class RigidBody:
         return out
 
     def restore(self, state: dict) -> None:
-        from .checkpoint import attrs_restore
+        from wectool.sph.checkpoint import attrs_restore
 
         attrs_restore(self, state, self.STATE)
         self.trim = float(state.get("trim", 0.0))  # a checkpoint without a trim: none
@@ -358,13 +368,14 @@ class RigidBody:
     # -- output --------------------------------------------------------------------------
 
     COLUMNS = {"heave": 1, "heave_velocity": 1, "position": 3, "velocity": 3, "rotation": 3,
-               "angular_velocity": 3, "fluid_force": 3, "fluid_moment": 3, "pto_force": 1}
+               "angular_velocity": 3, "fluid_force": 3, "fluid_moment": 3, "pto_force": 1, "signal_force": 1}
 
     def widths(self) -> dict:
         return {f"body/{self.group}/{k}": w for k, w in self.COLUMNS.items()}
 
     def sample(self, sim) -> dict:
-        """Record at the current time: motion, full-body fluid load and external force."""
+        """Record at the current time: motion, full-body fluid load, the PTO's force and the
+        prescribed force signals'."""
         self.measure(sim)
         g = f"body/{self.group}"
         return {f"{g}/heave": [self.heave], f"{g}/heave_velocity": [self.heave_velocity],
@@ -372,4 +383,4 @@ class RigidBody:
                 f"{g}/rotation": rotation_vector(self.R), f"{g}/angular_velocity": self.W,
                 f"{g}/fluid_force": self.fluid_force / self.fraction,
                 f"{g}/fluid_moment": self.fluid_moment / self.fraction,
-                f"{g}/pto_force": [self.external_force(sim.t)]}
+                f"{g}/pto_force": [self.pto_force(sim.t)], f"{g}/signal_force": [self.signal_force(sim.t)]}

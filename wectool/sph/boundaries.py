@@ -28,8 +28,8 @@ from typing import Callable
 import numpy as np
 from numba import njit, prange
 
-from .kernels import wendland, wendland_f
-from .physics import AD, AXI, FK, H, MASS, RHO0
+from wectool.sph.kernels import wendland, wendland_f
+from wectool.sph.physics import AD, AXI, FK, H, MASS, RHO0
 
 DET_MIN = 1e-5
 CHUNK = 256

@@ -18,12 +18,12 @@ see :func:`restore`):
 
 Nested dicts map to groups, arrays to datasets, numbers and strings to attributes, None
 to nothing. The file is written under a temporary name, fsync'ed and renamed
-(:func:`wectool.atomicio.atomic_h5`): a run killed while writing keeps the previous one.
+(:func:`wectool.domain.atomicio.atomic_h5`): a run killed while writing keeps the previous one.
 
 :class:`Checkpointer` writes at an interval of simulated and/or wall time and, when the
 run receives SIGINT or SIGTERM, after the current step, then stops the run with
-:class:`wectool.errors.Interrupted`. A resumable record goes through a run callback whose
-state travels in /extra (:class:`wectool.sph.wec.Recorder`); the ``output`` and
+:class:`wectool.domain.errors.Interrupted`. A resumable record goes through a run callback whose
+state travels in /extra (:class:`wectool.tanks.run.Recorder`); the ``output`` and
 ``snapshots`` writers of ``Simulation.run`` start afresh with each call. The SPH model has
 no random state (irregular waves are drawn from the scene's seed when the tank is built).
 """
@@ -36,8 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomicio import atomic_h5
-from ..errors import Interrupted, SceneError
+from wectool.domain.atomicio import atomic_h5
+from wectool.domain.errors import Interrupted, SceneError
 
 FORMAT = "wectool-sph-checkpoint"
 VERSION = 1

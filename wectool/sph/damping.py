@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from ..errors import SceneError, check_range
-from .generator import solid_layers
+from wectool.domain.errors import SceneError, check_range
+from wectool.sph.generator import solid_layers
 
 
 def full_step(sim, t: float) -> bool:

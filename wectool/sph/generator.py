@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import SceneError
-from .particles import Particles
+from wectool.domain.errors import SceneError
+from wectool.sph.particles import Particles
 
 
 @dataclass
@@ -106,7 +106,7 @@ class Mesh:
         if not isinstance(self.mesh, trimesh.Trimesh):
             self.mesh = trimesh.load(self.mesh, force="mesh")
         if not self.mesh.is_watertight:
-            from ..errors import MeshError
+            from wectool.domain.errors import MeshError
 
             raise MeshError("mesh", "the mesh is not closed (watertight); cannot tell inside")
         self.tri = np.asarray(self.mesh.vertices, float)[np.asarray(self.mesh.faces)]

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .particles import Particles, append_copies, take_columns
+from wectool.sph.particles import Particles, append_copies, take_columns
 
 
 def cfl_dt(ace_fluid: np.ndarray, viscmax: np.ndarray, h: float, c0: float, cfl: float) -> float:

@@ -28,8 +28,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit, prange
 
-from .axisymmetric import meridian_weights
-from .particles import Particles, take_columns
+from wectool.sph.axisymmetric import meridian_weights
+from wectool.sph.particles import Particles, take_columns
 
 
 @dataclass

@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 from numba import njit, prange
 
-from ..errors import SceneError
-from .kernels import wendland
-from .neighbours import cell_of, strip
-from .physics import AD, AXI, H, MASS
+from wectool.domain.errors import SceneError
+from wectool.sph.kernels import wendland
+from wectool.sph.neighbours import cell_of, strip
+from wectool.sph.physics import AD, AXI, H, MASS
 
 KINDS = {"pressure": 1, "velocity": 3, "elevation": 1}
 

@@ -32,7 +32,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .neighbours import cell_of, strip
+from wectool.sph.neighbours import cell_of, strip
 
 # view blocks searched (bit k: block k, see neighbours)
 ALL_BLOCKS, FLUID_BLOCKS = 0b1111, 0b1010

@@ -43,9 +43,9 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .kernels import alpha_d, gradient_constant, wendland_f
-from .neighbours import NeighbourList
-from .settings import Settings
+from wectool.sph.kernels import alpha_d, gradient_constant, wendland_f
+from wectool.sph.neighbours import NeighbourList
+from wectool.sph.settings import Settings
 
 # indices into the constants vector handed to the kernels
 H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI, RMIN, VISCB = range(15)

@@ -19,8 +19,8 @@ import math
 
 import numpy as np
 
-from ..errors import SceneError
-from ..waves import GRAVITY, wavenumber
+from wectool.domain.errors import SceneError
+from wectool.domain.waves import GRAVITY, wavenumber
 
 
 def harmonic(t, eta, omega: float) -> complex:

@@ -36,9 +36,9 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .kernels import wendland_f
-from .pairlist import sum_threads
-from .physics import FK
+from wectool.sph.kernels import wendland_f
+from wectool.sph.pairlist import sum_threads
+from wectool.sph.physics import FK
 
 
 @njit(cache=True, parallel=True)

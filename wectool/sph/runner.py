@@ -23,21 +23,21 @@ from contextlib import contextmanager
 import numba
 import numpy as np
 
-from ..errors import SceneError
-from .axisymmetric import ring_masses
-from .boundaries import mdbc_density
-from .generator import Case
-from .integrators import Symplectic, Verlet, cfl_dt
-from .neighbours import CellGrid, Symmetry, build, sort_particles
-from .output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
-from .pairlist import drift, pair_lists
-from .particles import append_copies, take_columns
-from .physics import RMIN, constants, interact, pressure, refresh_density
-from .ringexchange import exchange_ring_mass
-from .ringsplit import split_heavy_rings
-from .settings import SERIAL_BELOW, Settings
-from .shifting import shift_particles
-from .stability import check_fixed_dt, check_step
+from wectool.domain.errors import SceneError
+from wectool.sph.axisymmetric import ring_masses
+from wectool.sph.boundaries import mdbc_density
+from wectool.sph.generator import Case
+from wectool.sph.integrators import Symplectic, Verlet, cfl_dt
+from wectool.sph.neighbours import CellGrid, Symmetry, build, sort_particles
+from wectool.sph.output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
+from wectool.sph.pairlist import drift, pair_lists
+from wectool.sph.particles import append_copies, take_columns
+from wectool.sph.physics import RMIN, constants, interact, pressure, refresh_density
+from wectool.sph.ringexchange import exchange_ring_mass
+from wectool.sph.ringsplit import split_heavy_rings
+from wectool.sph.settings import SERIAL_BELOW, Settings
+from wectool.sph.shifting import shift_particles
+from wectool.sph.stability import check_fixed_dt, check_step
 
 
 class Simulation:

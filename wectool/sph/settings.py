@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..errors import SceneError, check_range
-from .kernels import smoothing_length
+from wectool.domain.errors import SceneError, check_range
+from wectool.sph.kernels import smoothing_length
 
 WEC_COEFH = 1.2
 # below this many particles a parallel launch costs more than it saves (axisymmetric

@@ -46,10 +46,10 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .generator import lattice
-from .kernels import gradient_constant, wendland_f
-from .pairlist import sum_threads
-from .physics import AXI, FK, H, MASS
+from wectool.sph.generator import lattice
+from wectool.sph.kernels import gradient_constant, wendland_f
+from wectool.sph.pairlist import sum_threads
+from wectool.sph.physics import AXI, FK, H, MASS
 
 INTERIOR_GRADIENT = 0.005  # |grad C|*dp below this on the lattice: a row whose kernel the surface no longer cuts
 

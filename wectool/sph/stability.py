@@ -13,7 +13,7 @@ import math
 
 from numba import njit, prange
 
-from ..errors import InstabilityError
+from wectool.domain.errors import InstabilityError
 
 ADVICE_DT = ("Use a smaller time step (leave dt unset for the CFL-controlled variable step) "
              "or a smaller cfl.")

@@ -46,10 +46,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import SceneError, check_range
-from ..waves import GRAVITY, IrregularWave, RegularWave, wavenumber
-from .damping import full_step
-from .output import interpolate, surface_height
+from wectool.domain.errors import SceneError, check_range
+from wectool.domain.waves import GRAVITY, IrregularWave, RegularWave, wavenumber
+from wectool.sph.damping import full_step
+from wectool.sph.output import interpolate, surface_height
 
 
 def stroke_ratio(kh):
@@ -261,7 +261,7 @@ class Piston:
     def state(self) -> dict:
         """Absorption state: the correction, its filters, the delayed-error history, the
         gauge set-up (with its still-water offset), and the recorded history."""
-        from .checkpoint import attrs_state
+        from wectool.sph.checkpoint import attrs_state
 
         out = attrs_state(self, self.STATE)
         if hasattr(self, "_errors"):
@@ -270,7 +270,7 @@ class Piston:
         return out
 
     def restore(self, state: dict) -> None:
-        from .checkpoint import attrs_restore
+        from wectool.sph.checkpoint import attrs_restore
 
         attrs_restore(self, state, self.STATE)
         if "errors" in state:

@@ -2,6 +2,6 @@
 
 import sys
 
-from .report import main
+from wectool.validation.report import main
 
 sys.exit(main())

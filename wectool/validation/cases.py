@@ -14,15 +14,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import sph
-from ..bem import heave_resonance, solve
-from ..control import MonochromaticForce
-from ..device import AxisymmetricHull, Device, wavebot
-from ..metrics import harmonic_fit, index_of_agreement
-from ..model import FrequencyModel
-from ..timedomain import Cummins
-from ..waves import RegularWave, wavelength, wavenumber
-from . import references
+from wectool import sph
+from wectool.bem import heave_resonance, solve
+from wectool.domain.signals import MonochromaticForce
+from wectool.domain.device import AxisymmetricHull, Device, wavebot
+from wectool.domain.metrics import harmonic_fit, index_of_agreement
+from wectool.fast.frequency import FrequencyModel
+from wectool.fast.cummins import Cummins
+from wectool.domain.waves import RegularWave, wavelength, wavenumber
+from wectool.validation import references
 
 RHO, G = 1000.0, 9.81
 
@@ -161,7 +161,7 @@ def dispersion() -> Comparison:
         lam = float(wavelength(c["wave_period_s"], study["wave_tank"]["depth_m"]))
         rows.append((case.split("_")[1], c["wave_period_s"], lam, c["wavelength_m"]))
         checks.append(Check(f"|wavelength - study|, T = {c['wave_period_s']} s [m]", abs(lam - c["wavelength_m"]), 0.02))
-    return Comparison("dispersion", "Waves: linear dispersion", "wectool.waves.wavenumber (Newton on k h)",
+    return Comparison("dispersion", "Waves: linear dispersion", "wectool.domain.waves.wavenumber (Newton on k h)",
                       "omega^2 = g k tanh(k h) and its limits; Ropero-Giralda et al. (2021) wavelengths",
                       checks, (("case", "T [s]", "wavelength [m]", "study [m]"), rows))
 
@@ -189,7 +189,7 @@ def cummins_steady_state(hydro=None, duration: float = 120.0, dt: float = 0.01) 
     t = ts.t[last]
     return Comparison(
         "cummins_steady_state", "Fast model: Cummins against the frequency domain",
-        f"wectool.timedomain.Cummins, {duration:g} s at dt {dt:g} s, BEM WaveBot coefficients (deep water)",
+        f"wectool.fast.cummins.Cummins, {duration:g} s at dt {dt:g} s, BEM WaveBot coefficients (deep water)",
         "the frequency-domain response z = F / (i omega Zi) of the same coefficients",
         checks, (("series", "Cummins amplitude", "frequency-domain amplitude", "phase difference [rad]"), rows),
         [Panel("t [s]", "heave z [m]", (Curve("Cummins", t, ts.z[last]),
@@ -321,8 +321,8 @@ def flume_wave(height: float = 0.045, period: float = 1.5, depth: float = 0.3, d
     wavemaker theory (Biesel's transfer function) within 0.1 %, and one wavelength away the
     developed wave has the target height within 20 % (H = 1.5 dp); the mean level stays
     within 5 mm."""
-    from ..sph.flume import flume
-    from ..sph.wavemaker import stroke_ratio
+    from wectool.tanks.flume import flume
+    from wectool.sph.wavemaker import stroke_ratio
 
     wave = RegularWave(height, period, depth=depth)
     dp = depth / 10
@@ -339,7 +339,7 @@ def flume_wave(height: float = 0.045, period: float = 1.5, depth: float = 0.3, d
     eta = np.asarray(rec["wg1"])
     return Comparison(
         "flume_wave", "SPH: regular waves from a piston",
-        f"wectool.sph.flume, h {depth:g} m, dp {dp:g} m, H {height:g} m, T {period:g} s (k h {wave.k * depth:.2f})",
+        f"wectool.tanks.flume, h {depth:g} m, dp {dp:g} m, H {height:g} m, T {period:g} s (k h {wave.k * depth:.2f})",
         "first-order piston wavemaker theory (Biesel & Suquet 1951; Dean & Dalrymple 1991, ch. 6)",
         [Check("|stroke / theory - 1|", abs(stroke / theory - 1), 1e-3),
          Check("|wave height / target - 1|, one wavelength out", abs(a["height_wg1"] / height - 1), 0.2),
@@ -356,8 +356,8 @@ def flume_wave(height: float = 0.045, period: float = 1.5, depth: float = 0.3, d
 def axisymmetric_wavebot_settings(dp: float, depth: float = 1.5):
     """r-z Settings at ``dp`` (rounded to the WaveBot's waterline, as the tanks do) with the
     quick preset's h, shifting and free-slip walls, ``depth`` [m] of water."""
-    from ..sph.axisymmetric import waterline_dp
-    from ..sph.wec import AXISYMMETRIC_PRESETS
+    from wectool.sph.axisymmetric import waterline_dp
+    from wectool.tanks.options import AXISYMMETRIC_PRESETS
 
     preset = AXISYMMETRIC_PRESETS["quick"]
     return sph.Settings(dim=2, dp=waterline_dp(wavebot().hull, dp), axisymmetric=True, coefsound=10.0,
@@ -368,8 +368,8 @@ def axisymmetric_wavebot_settings(dp: float, depth: float = 1.5):
 def heaved_wavebot(settings, z, dz_dt, radius: float, depth: float = 1.5, **damping):
     """The WaveBot in a calm r-z tank of ``radius`` and ``depth`` [m] (``damping``: calm_tank's
     side_damping and bottom_damping [m]), its heave prescribed: z(t) [m], dz/dt(t) [m/s]."""
-    from ..sph.bodies import RigidBody, hull_shape
-    from ..sph.tank import calm_tank
+    from wectool.sph.bodies import RigidBody, hull_shape
+    from wectool.tanks.geometry import calm_tank
 
     dev = wavebot()
     body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
@@ -426,8 +426,10 @@ def case130_axisymmetric(preset: str = "quick", out=None) -> Comparison:
     velocity (the study: 0.96 against the experiment at dp 3 cm)."""
     import tempfile
 
-    from ..scene import scene_from_dict
-    from ..sph.wec import fast_prediction, read_series, run_scene
+    from wectool.scene import scene_from_dict
+    from wectool.hybrid.comparison import fast_prediction
+    from wectool.tanks.run import read_series
+    from wectool.runners.sph import run_scene
 
     study = references.wavebot_study()
     case = study["radiation_monochromatic_case130_mask3"]

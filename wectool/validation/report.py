@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomicio import atomic_path
-from .cases import CASES, Comparison
+from wectool.domain.atomicio import atomic_path
+from wectool.validation.cases import CASES, Comparison
 
 
 def _fmt(x) -> str:
