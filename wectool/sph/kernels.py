@@ -2,7 +2,8 @@
 
 W(q) = aD*(1 - q/2)^4*(2q + 1), q = r/h, aD = 7/(4*pi*h^2) in 2D, 21/(16*pi*h^3) in 3D.
 Its gradient is gradW = F(r)*r_vec with F = -5*aD/h^2*(1 - q/2)^3, so pair loops need no
-division by r. The smoothing length is h = coefh*sqrt(dim)*dp.
+division by r. The smoothing length is h = coefh*sqrt(dim)*dp. :func:`wendland` and
+:func:`wendland_f` are pair functions as those of :mod:`pairs` (scalars in, scalar out).
 """
 
 import math

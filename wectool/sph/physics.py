@@ -33,6 +33,10 @@ equation, and m*dv_a/dt (without g) is the force the fluid exerts on that bounda
 particle; summed over a group it is the fluid force on that wall or body (exactly minus
 the force the group exerts on the fluid, by the antisymmetry of the pair terms).
 The sound speed is c0 everywhere (densities stay within ~1 % of rho0).
+
+The pair terms are the functions of :mod:`pairs` (tait, momentum, continuity, diffusion,
+cylindrical_vr, axis_limit), written once; this module holds the constants vector they
+read and the CPU loop that walks the pairs (:func:`interact`, numba prange over targets).
 """
 
 from __future__ import annotations
@@ -45,10 +49,10 @@ from numba import njit, prange
 
 from wectool.sph.kernels import alpha_d, gradient_constant, wendland_f
 from wectool.sph.neighbours import NeighbourList
+from wectool.sph.pairs import (AD, ALPHA, AXI, B, C0, DELTA2HC, ETA2, FK, FOURTAKAS, GZ, H, MASS, RHO0,
+                               RMIN, VISCB, axis_limit, continuity, cylindrical_vr, diffusion, fourtakas_k,
+                               hydrostatic_constant, momentum, support, tait, viscosity_constants)
 from wectool.sph.settings import Settings
-
-# indices into the constants vector handed to the kernels
-H, MASS, FK, RHO0, B, C0, ALPHA, DELTA2HC, ETA2, GZ, FOURTAKAS, AD, AXI, RMIN, VISCB = range(15)
 
 
 def constants(s: Settings, c0: float) -> np.ndarray:
@@ -61,14 +65,6 @@ def constants(s: Settings, c0: float) -> np.ndarray:
         2.0 * s.delta * h * c0, 0.01 * h * h, -s.gravity, float(s.diffusion == "fourtakas"), ad,
         float(s.axisymmetric), 0.5 * s.dp, s.visco_bound)
     return c
-
-
-@njit(cache=True, inline="always")
-def tait(rho, rho0, b):
-    """Tait equation of state, gamma = 7: pressure [Pa] from density."""
-    x = rho / rho0
-    x2 = x * x
-    return b * (x2 * x2 * x2 * x - 1.0)
 
 
 def pressure(rho, s: Settings, c0: float):
@@ -127,14 +123,12 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     Writes ace (3, n) [m/s^2, no gravity], drho (n,) [kg/m^3/s], viscmax (n,) = max |mu_ab|
     [m/s] for the viscous time-step limit and nfluid (n,) = fluid neighbours within 2h.
     """
-    h, m, fk, rho0, b = cst[H], cst[MASS], cst[FK], cst[RHO0], cst[B]
-    c0, alpha, d2hc, eta2, gz, fourtakas = cst[C0], cst[ALPHA], cst[DELTA2HC], cst[ETA2], \
-        cst[GZ], cst[FOURTAKAS]
-    h2x4, invh, ac0 = 4.0 * h * h, 1.0 / h, 2.0 * alpha * c0 * h
-    ac0_wall = ac0 * cst[VISCB]  # fluid-boundary pairs
+    h, m, fk, rho0, b, d2hc, eta2 = cst[H], cst[MASS], cst[FK], cst[RHO0], cst[B], cst[DELTA2HC], \
+        cst[ETA2]
+    h2x4, invh = support(h)
+    visc, visc_wall = viscosity_constants(cst)  # fluid-fluid, fluid-boundary pairs
+    hydro = hydrostatic_constant(cst)
     n = pos.shape[1]
-    # rho^H_b - rho^H_a = hydro*(k_a + k_b)*(z_b - z_a), k = (rho0/rho)^5
-    hydro = 0.5 * fourtakas * rho0 * gz / (c0 * c0)
     axi, rmin = cst[AXI] != 0.0, cst[RMIN]
     acc = np.zeros((threads, n, 8))  # threads = numba.get_num_threads() of the caller
     for i in prange(nb, n):
@@ -145,8 +139,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
         invri = 1.0 / rhoi
         pi = tait(rhoi, rho0, b)
         mi = m * nw[i] if axi else m
-        ki = rho0 * invri
-        ki = ki * ki * ki * ki * ki  # k_a = (rho0/rho_a)^5
+        ki = fourtakas_k(rho0, invri)
         inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
         ta = xi * inv_xi  # r_a/max(r_a, r_min): 1 beyond r_min
         ax = ay = az = dr = vmax = 0.0
@@ -163,37 +156,31 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
             fluid = (blk & 1) == 1
             f = wendland_f(math.sqrt(r2) * invh, fk)  # F(r)
             mj = m * nw[j] if axi else m
-            vr = (ui - nvel[0, j]) * dx + (vi - nvel[1, j]) * dy + (wi - nvel[2, j]) * dz
+            uj, vj, wj = nvel[0, j], nvel[1, j], nvel[2, j]
+            vr = (ui - uj) * dx + (vi - vj) * dy + (wi - wj) * dz
             rhoj = nrho[j]
             invrj = 1.0 / rhoj
             inv_r2 = 1.0 / (r2 + eta2)
-            coef = (pi + npres[j]) * invri * invrj  # (p_a + p_b)/(rho_a rho_b)
-            mu = min(vr, 0.0) * inv_r2  # mu_ab/h (approaching pairs only; branch-free)
-            coef -= (ac0 if fluid else ac0_wall) * mu / (rhoi + rhoj)
+            coef, mu = momentum(f, pi, npres[j], rhoi, rhoj, invri, invrj, vr, inv_r2,
+                                visc if fluid else visc_wall)
             vmax = max(vmax, -h * mu)
-            coef *= f
             ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
             if axi:  # cylindrical divergence (see axisymmetric), for a and for b
-                lim = 2.0 * (ui - nvel[0, j]) * dx + (wi - nvel[2, j]) * dz
-                sb = npos[0, j] * inv_xi
-                ci = (ta * ui - sb * nvel[0, j]) * dx + (ta * wi - sb * nvel[2, j]) * dz \
-                    + (1.0 - ta) * lim
-                xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]
+                lim = axis_limit(ui, wi, uj, wj, dx, dz)
+                ci = cylindrical_vr(ui, wi, uj, wj, dx, dz, ta, npos[0, j] * inv_xi, lim)
+                xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]  # x_a as b sees it
                 rb = pos[0, src[j]]
                 inv_rb = 1.0 / max(rb, rmin)
-                sa, tb = xa * inv_rb, rb * inv_rb
-                ck = (sa * ui - tb * nvel[0, j]) * dx + (sa * wi - tb * nvel[2, j]) * dz \
-                    + (1.0 - tb) * lim
+                ck = cylindrical_vr(uj, wj, ui, wi, -dx, -dz, rb * inv_rb, xa * inv_rb, lim)
             ddiff = 0.0
             if fluid:
                 cnt += 1
-                kj = rho0 * invrj
-                psi = rhoj - rhoi + hydro * (ki + kj * kj * kj * kj * kj) * dz
-                ddiff = d2hc * psi * f * r2 * inv_r2
+                ddiff = diffusion(rhoi, rhoj, ki, fourtakas_k(rho0, invrj), dz, f, r2, inv_r2, d2hc,
+                                  hydro)
             ax -= mj * coef * dx
             ay -= mj * coef * dy
             az -= mj * coef * dz
-            dr += mj * (f * ci - ddiff * invrj)
+            dr += continuity(mj, f, ci, ddiff, invrj)
             if blk == 3:
                 continue
             k = jj
@@ -206,7 +193,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
             mine[k, _AX] += fx * dx
             mine[k, _AY] += fy * dy
             mine[k, _AZ] += fz * dz
-            mine[k, _DR] += mi * (f * ck + ddiff * invri)
+            mine[k, _DR] += continuity(mi, f, ck, -ddiff, invri)
             mine[k, _VM] = max(mine[k, _VM], -h * mu)
             mine[k, _CNT] += 1.0
         mine[i, _AX] += ax

@@ -192,22 +192,32 @@ class Simulation:
         return drift(pos, self.built_pos, p.ghost, self.built_ghosts, 0, *self.grid.args()[:-1])[0]
 
     def _evaluate(self, corrector: bool = False) -> None:
-        """Forces at the current state: view refresh, boundary update, interactions. The
-        symplectic corrector's evaluation (``corrector``) keeps the predictor's mDBC boundary
-        densities (advanced by their continuity rate) unless ``settings.mdbc_corrector``."""
+        """Forces at the current state: the pair loops of the settings' backend (view
+        refresh, boundary update, interactions), then the group forces. The symplectic
+        corrector's evaluation (``corrector``) keeps the predictor's mDBC boundary densities
+        (advanced by their continuity rate) unless ``settings.mdbc_corrector``."""
+        p, s = self.particles, self.settings
+        self.PAIR_LOOPS[s.backend](self, s.boundary == "mdbc" and (s.mdbc_corrector or not corrector))
+        self.forces = self._group_forces()
+        self.ace[:, p.nb:] += self.gravity[:, None]
+        self.evaluations += 1
+
+    def _pair_loops_cpu(self, mdbc: bool) -> None:
+        """The CPU backend's launches (numba, prange over targets): the neighbour view's
+        kinematics, densities and pressures, the mDBC boundary densities (if ``mdbc``), the
+        interactions into ace, drho, viscmax and nfluid."""
         p, nl, cst = self.particles, self.neighbours, self.cst
         nl.refresh(p)
         refresh_density(nl, p.rho, cst)
-        if self.settings.boundary == "mdbc" and (self.settings.mdbc_corrector or not corrector):
+        if mdbc:
             mdbc_density(p.pos, p.ghost, self.nfluid > 0, p.nb, nl.pos, nl.rho, nl.w,
                          *nl.ghost_pairs, cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
                  nl.shift, nl.fluid_halos, *nl.pairs, cst, numba.get_num_threads(), self.ace,
                  self.drho, self.viscmax, self.nfluid)
-        self.forces = self._group_forces()
-        self.ace[:, p.nb:] += self.gravity[:, None]
-        self.evaluations += 1
+
+    PAIR_LOOPS = {"cpu": _pair_loops_cpu}  # Settings.backend -> the launch of its pair loops
 
     def _time_step(self) -> float:
         s, nb = self.settings, self.particles.nb

@@ -20,6 +20,7 @@ WEC_COEFH = 1.2
 # Case063, two threads against one: 1.3x faster per step at ~1,000 particles, 1.6x at ~5,000)
 SERIAL_BELOW = 1_000
 DAMBREAK_COEFH = 1.0
+BACKENDS = ("cpu",)  # the values of Settings.backend (runner.Simulation.PAIR_LOOPS launches each)
 
 
 @dataclass
@@ -59,6 +60,8 @@ class Settings:
     # (see ringsplit; 0 switches it off)
     shifting: float = 0.0  # particle shifting coefficient A, delta r = -A*h*|v|*dt*grad C (see
     # shifting; DualSPHysics uses 2; 0 switches it off)
+    backend: str = "cpu"  # where the pair loops run: "cpu" (numba, prange over targets; the
+    # only backend of this version)
 
     def __post_init__(self):
         if self.dim not in (2, 3):
@@ -80,6 +83,13 @@ class Settings:
                                       ("sph.integrator", self.integrator, ("symplectic", "verlet"))):
             if value not in allowed:
                 raise SceneError(field, f"{value!r}; allowed {' or '.join(allowed)}")
+        if self.backend == "cuda":
+            raise SceneError("sph.backend", "'cuda': the CUDA backend is not available in this version of "
+                             "wectool (it will need the gpu extra, numba-cuda: pip install -e \".[gpu]\"); "
+                             "allowed 'cpu'")
+        if self.backend not in BACKENDS:
+            raise SceneError("sph.backend", f"{self.backend!r}; allowed {' or '.join(map(repr, BACKENDS))} "
+                             "('cuda' is not available in this version)")
         if self.dt is not None:
             check_range("sph.dt", self.dt, 0, None, low_open=True)
         if self.axisymmetric and self.dim != 2:

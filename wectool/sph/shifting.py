@@ -35,6 +35,7 @@ The concentration gradient is taken from the neighbour view of the step's last f
 evaluation (the symplectic corrector's, at the predicted state), as DualSPHysics does; the
 pair lists bound it (a pair is only counted within 2h, see :mod:`pairlist`), and the
 displacement since the last build is checked at the next neighbour update as any other.
+A pair's part of the sums is :func:`pairs.concentration_terms`.
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ from numba import njit, prange
 from wectool.sph.generator import lattice
 from wectool.sph.kernels import gradient_constant, wendland_f
 from wectool.sph.pairlist import sum_threads
-from wectool.sph.physics import AXI, FK, H, MASS
+from wectool.sph.pairs import AXI, FK, H, MASS, concentration_terms, support
 
 INTERIOR_GRADIENT = 0.005  # |grad C|*dp below this on the lattice: a row whose kernel the surface no longer cuts
 
@@ -83,9 +84,9 @@ def concentration_gradient(nb, n, npos, nrho, nw, off, idx, cst, threads, grad, 
     interaction lists as in :func:`physics.interact` (fluid b > a both ways, boundary
     entries and fluid halos one-sided); ``threads`` = numba.get_num_threads() of the
     caller."""
-    h, m, fk = cst[H], cst[MASS], cst[FK]
+    m, fk = cst[MASS], cst[FK]
     axi = cst[AXI] != 0.0
-    h2x4, invh = 4.0 * h * h, 1.0 / h
+    h2x4, invh = support(cst[H])
     nf = n - nb
     acc = np.zeros((threads, nf, 4))
     for i in prange(nb, n):
@@ -102,16 +103,18 @@ def concentration_gradient(nb, n, npos, nrho, nw, off, idx, cst, threads, grad, 
                 continue
             f = wendland_f(math.sqrt(r2) * invh, fk)
             vj = m * nw[j] / nrho[j] if axi else m / nrho[j]
-            gx += vj * f * dx
-            gy += vj * f * dy
-            gz += vj * f * dz
-            dv -= vj * f * r2
+            tx, ty, tz, td = concentration_terms(vj, f, dx, dy, dz, r2)
+            gx += tx
+            gy += ty
+            gz += tz
+            dv -= td
             if nb <= jj < n:  # a real fluid partner: its own sums (halos see a's image)
                 k = jj - nb
-                mine[k, 0] -= vi * f * dx
-                mine[k, 1] -= vi * f * dy
-                mine[k, 2] -= vi * f * dz
-                mine[k, 3] -= vi * f * r2
+                tx, ty, tz, td = concentration_terms(vi, f, dx, dy, dz, r2)
+                mine[k, 0] -= tx
+                mine[k, 1] -= ty
+                mine[k, 2] -= tz
+                mine[k, 3] -= td
         mine[i - nb, 0] += gx
         mine[i - nb, 1] += gy
         mine[i - nb, 2] += gz
