@@ -15,7 +15,9 @@ arrays stored as complex128, and attributes ``dofs``, ``depth`` (inf for deep wa
 ``rho``, ``g``, ``format = "wectool-hydro"``, ``version``; groups ``mesh`` and
 ``provenance`` hold their dictionaries as attributes.
 
-WEC-Sim BEMIO export (``to_bemio``): see :meth:`HydroData.to_bemio`.
+WEC-Sim BEMIO export (``to_bemio``): see :meth:`HydroData.to_bemio`. Capytaine / WecOptTool
+datasets (``to_xarray``, ``to_netcdf``) and the readers of Capytaine, WAMIT and NEMOH files:
+:mod:`wectool.domain.hydrofiles`.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wectool.domain import hydrofiles
 from wectool.domain.atomicio import atomic_h5
 from wectool.domain.device import DOF_NAMES
 from wectool.domain.errors import SceneError, check_range
@@ -134,6 +137,88 @@ class HydroData:
                            rho=float(f.attrs["rho"]), g=float(f.attrs["g"]), **kw, **meta)
         except OSError as exc:
             raise SceneError(str(path), f"cannot be read as HDF5 ({exc})") from None
+
+    # --- Capytaine / WecOptTool, WAMIT, NEMOH (wectool.domain.hydrofiles) ------------------
+    def to_xarray(self, mass=None, body_name: str = "body"):
+        """The Capytaine-layout xarray Dataset (forces in exp(-i omega t)); ``mass``: the
+        inertia matrix over ``dofs`` (or a number for translations only), None to leave
+        ``inertia_matrix`` out."""
+        return hydrofiles.to_xarray(self, mass=mass, body_name=body_name)
+
+    def to_netcdf(self, path: str | Path, mass=None, body_name: str = "body") -> Path:
+        """Write the Capytaine-layout NetCDF file that Capytaine and WecOptTool's
+        ``read_netcdf`` read (complex arrays over a leading ``complex`` = ["re", "im"])."""
+        return hydrofiles.to_netcdf(self, path, mass=mass, body_name=body_name)
+
+    @classmethod
+    def _checked(cls, fields: dict, source: str) -> "HydroData":
+        hd = cls(**fields)
+        hydrofiles.check_physics(hd, source)
+        return hd
+
+    @classmethod
+    def from_xarray(cls, ds, source: str = "dataset") -> "HydroData":
+        """From a Capytaine-layout dataset (complex arrays merged or split)."""
+        return cls._checked(hydrofiles.xarray_fields(ds, source), source)
+
+    @classmethod
+    def read_netcdf(cls, path: str | Path) -> "HydroData":
+        """From a Capytaine NetCDF file (or one :meth:`to_netcdf` wrote)."""
+        return cls._checked(hydrofiles.netcdf_fields(path), str(path))
+
+    @classmethod
+    def read_wamit(cls, path: str | Path, rho: float, g: float, ulen: float = 1.0, depth: float = math.inf,
+                   dofs=None) -> "HydroData":
+        """From WAMIT's .1, .3 and .hst files (``path``: one of them or their stem)."""
+        return cls._checked(hydrofiles.wamit_fields(path, rho, g, ulen, depth, dofs), str(path))
+
+    @classmethod
+    def read_nemoh(cls, folder: str | Path, rho: float, g: float, depth: float = math.inf, dofs=None) -> "HydroData":
+        """From a NEMOH working folder (Results/*.tec, Mesh/KH.dat)."""
+        return cls._checked(hydrofiles.nemoh_fields(folder, rho, g, depth, dofs), str(folder))
+
+    @classmethod
+    def read(cls, path: str | Path, rho: float, g: float, depth: float = math.inf) -> "HydroData":
+        """A user's coefficients by their kind: ``.nc`` Capytaine NetCDF, ``.h5`` wectool's
+        native file, ``.1``/``.3``/``.hst`` WAMIT (ULEN = 1), a folder NEMOH. WAMIT and NEMOH
+        files do not give rho, g and the depth: these are the caller's; the others' must
+        agree with them."""
+        path = hydrofiles.existing(path, folder_ok=True)
+        if path.is_dir():
+            return cls.read_nemoh(path, rho=rho, g=g, depth=depth)
+        if path.suffix in (".1", ".3", ".hst"):
+            return cls.read_wamit(path, rho=rho, g=g, depth=depth)
+        if path.suffix == ".nc":
+            hd = cls.read_netcdf(path)
+        elif path.suffix == ".h5":
+            hd = cls.load(path)
+            hydrofiles.check_physics(hd, str(path))
+        else:
+            raise SceneError(str(path), "unknown kind of coefficient file; give a Capytaine .nc, a wectool .h5, "
+                             "WAMIT .1/.3/.hst files or a NEMOH working folder")
+        for name, own, theirs in (("depth", depth, hd.depth), ("rho", rho, hd.rho), ("g", g, hd.g)):
+            if not (own == theirs or math.isclose(own, theirs, rel_tol=1e-9)):
+                raise SceneError(str(path), f"the coefficients are for {name} = {theirs:g}; the scene has {name} = {own:g}")
+        return hd
+
+    def select_dofs(self, dofs) -> "HydroData":
+        """These coefficients restricted to ``dofs`` (each must be here)."""
+        dofs = tuple(dofs)
+        missing = [d for d in dofs if d not in self.dofs]
+        if missing:
+            raise SceneError("hydro.dofs", f"the coefficients have DOFs {list(self.dofs)}; {missing} asked for")
+        if dofs == self.dofs:
+            return self
+        i = [self.dofs.index(d) for d in dofs]
+        w = range(len(self.omega))
+        parts = {name: (None if getattr(self, name) is None else getattr(self, name)[..., i])
+                 for name in ("excitation_force", "froude_krylov_force", "diffraction_force")}
+        return HydroData(omega=self.omega, dofs=dofs, headings=self.headings,
+                         added_mass=self.added_mass[np.ix_(w, i, i)],
+                         radiation_damping=self.radiation_damping[np.ix_(w, i, i)],
+                         hydrostatic_stiffness=self.hydrostatic_stiffness[np.ix_(i, i)],
+                         added_mass_inf=self.added_mass_inf[np.ix_(i, i)], depth=self.depth, rho=self.rho,
+                         g=self.g, mesh=self.mesh, provenance=self.provenance, **parts)
 
     # --- WEC-Sim BEMIO -------------------------------------------------------------------
     def to_bemio(self, path: str | Path, body_name: str = "body1", cg=(0.0, 0.0, 0.0), cb=None,
