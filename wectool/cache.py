@@ -11,7 +11,8 @@ that do not change the run), the hull geometry and the force's spectrum, the res
 edited solver or tank never reuses an old run). A run is written into a temporary folder
 that is renamed into place only when it finished, so a crashed run is never reused.
 
-``scene_hydro`` gives a scene its HydroData: a file, or the BEM through the cache.
+``scene_hydro`` gives a scene its HydroData: a file (``--hydro``, or the scene's ``[bem] file``),
+or the BEM through the cache.
 
 The caches live in ``$WECTOOL_CACHE`` (default ``~/.cache/wectool``), in bem/ and sph/.
 """
@@ -26,6 +27,8 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+
+from wectool.domain.errors import SceneError
 
 
 def cache_dir() -> Path:
@@ -142,11 +145,23 @@ def cached_sph(scene, hydro=None, cache: Path | None = None, progress: bool = Tr
     return h5, False
 
 
-def scene_hydro(scene, hydro_file=None):
-    """HydroData for a scene: ``hydro_file`` if given, else the BEM through the disk cache
-    over the scene's [bem] band at its depth."""
+def scene_hydro(scene, hydro_file=None, depth=None):
+    """HydroData for a scene: ``hydro_file`` (``--hydro``) if given, as it is; else the
+    scene's ``[bem] file`` over the device's DOFs; else the BEM through the disk cache over
+    the scene's [bem] band, at ``depth`` (default the scene's; a step whose tank has another
+    depth, such as the SPH correction of a deep-water scene, passes its own, which a
+    coefficient file must match)."""
     from wectool.domain.hydro import HydroData
 
     if hydro_file is not None:
         return HydroData.load(hydro_file)
-    return cached_bem(scene.device, scene.bem.omega, depth=scene.depth, **scene.bem.mesh_options(scene.device.hull))
+    depth = scene.depth if depth is None else depth
+    dev, path = scene.device, scene.bem.file
+    if path is None:
+        return cached_bem(dev, scene.bem.omega, depth=depth, **scene.bem.mesh_options(dev.hull))
+    hd = HydroData.read(path, dev.rho, dev.g, scene.depth)
+    if not (hd.depth == depth or math.isclose(hd.depth, depth, rel_tol=1e-9)):
+        raise SceneError(f"bem.file {path}", f"the coefficients are for water depth {hd.depth:g} m; this step needs "
+                         f"them at {depth:g} m (for the SPH tank of a deep-water scene, give coefficients at the "
+                         "tank's depth and set [tank] depth to it)")
+    return hd.select_dofs(dev.dofs)

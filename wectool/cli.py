@@ -150,20 +150,40 @@ def _cmd_bem(args) -> int:
     from tqdm import tqdm
 
     from wectool import bem
+    from wectool.domain.hydrofiles import harmonic_grid, rigid_inertia
 
     scene, out = _scene_and_out(args)
-    s = scene.bem
+    s, dev = scene.bem, scene.device
     path = Path(args.out) if args.out and args.out.endswith(".h5") else out / f"{scene.name}_hydro.h5"
-    refuse_existing([path] + ([Path(args.bemio)] if args.bemio else []), args.overwrite)
+    extra = [Path(p) for p in (args.bemio, args.netcdf) if p]
+    refuse_existing([path] + extra, args.overwrite)
+    if args.harmonics and s.file is not None:
+        raise SceneError("--harmonics", f"the scene's coefficients come from {s.file}; their frequencies are the file's")
+    omega = harmonic_grid(args.harmonics[0], _count("--harmonics", args.harmonics[1])) if args.harmonics else s.omega
     path.parent.mkdir(parents=True, exist_ok=True)
-    with tqdm(total=s.n_freq, desc="bem", unit="freq", disable=args.quiet) as bar:
-        hd = bem.solve(scene.device, s.omega, depth=scene.depth, dofs=tuple(scene.device.dofs),
-                       progress=bar.update, **s.mesh_options(scene.device.hull))
-    print(bem.summary(hd, scene.device.mass))
+    if s.file is not None:
+        from wectool.cache import scene_hydro
+
+        hd = scene_hydro(scene)
+    else:
+        with tqdm(total=len(omega), desc="bem", unit="freq", disable=args.quiet) as bar:
+            hd = bem.solve(dev, omega, depth=scene.depth, dofs=tuple(dev.dofs),
+                           progress=bar.update, **s.mesh_options(dev.hull))
+    print(bem.summary(hd, dev.mass))
     print(f"wrote {hd.save(path)}")
     if args.bemio:
-        print(f"wrote {hd.to_bemio(args.bemio, volume=scene.device.hydrostatics().volume)}")
+        print(f"wrote {hd.to_bemio(args.bemio, volume=dev.hydrostatics().volume)}")
+    if args.netcdf:
+        mass = rigid_inertia(dev.mass, dev.inertia, hd.dofs)
+        print(f"wrote {hd.to_netcdf(args.netcdf, mass=mass, body_name=dev.name)}")
     return 0
+
+
+def _count(flag: str, value: float) -> int:
+    """A count given on the command line as a number: a whole number >= 1."""
+    if not (value >= 1 and float(value).is_integer()):
+        raise SceneError(flag, f"{value:g}; the number of harmonics must be a whole number >= 1")
+    return int(value)
 
 
 def _cmd_study(args) -> int:
@@ -273,6 +293,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="scene file (TOML)")
     p.add_argument("--out", help="output .h5 file or folder (default: the scene's run.output)")
     p.add_argument("--bemio", metavar="PATH", help="also write the WEC-Sim BEMIO .h5 layout to PATH")
+    p.add_argument("--netcdf", metavar="PATH", help="also write the Capytaine/WecOptTool NetCDF layout to PATH "
+                   "(inertia from the scene's device)")
+    p.add_argument("--harmonics", type=float, nargs=2, metavar=("F1", "N"),
+                   help="solve at omega = 2 pi F1 (1..N) [Hz] instead of the [bem] band (WecOptTool's grid)")
     p.add_argument("--overwrite", action="store_true", help="replace earlier coefficient files")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_bem)

@@ -16,7 +16,9 @@ allowed. Sections and keys (defaults in brackets)::
     [waves]  type = regular (height [m], period [s], phase [0]) |
              irregular (hs, tp, gamma [3.3], seed [0], spectrum = jonswap | pm)
     [tank]   depth [m] or "inf" [inf]
-    [bem]    f_min [0.2], f_max [1.2] Hz, n_freq [51], panel_size [0.05 m], lid [true]
+    [bem]    f_min [0.2], f_max [1.2] Hz, n_freq [51], panel_size [0.05 m], lid [true] |
+             file = "coefficients" (relative to the scene file: Capytaine .nc, wectool .h5,
+             WAMIT .1/.3/.hst, NEMOH folder; the band is the file's, no other key)
     [run]    duration [s], dt [0.01 s], ramp_time [0 s], initial_heave [0 m], output [runs/NAME]
     [sph]    free-form; validated by the SPH tank builder (wectool.tanks.run)
     [study]  free-form; validated by the design study (wectool.runners.study)
@@ -38,6 +40,7 @@ from wectool.domain.control import PIController
 from wectool.domain.device import DOF_NAMES, Device, wavebot
 from wectool.domain.errors import SceneError, check_range
 from wectool.domain.hull import AxisymmetricHull
+from wectool.domain.hydro import HydroData
 from wectool.domain.waves import IrregularWave, RegularWave
 
 TESTS = ("free_decay", "forced_radiation", "fixed_body_waves", "moving_body_waves")
@@ -54,6 +57,7 @@ class BemSettings:
     n_freq: int = 51
     panel_size: float = 0.05
     lid: bool = True
+    file: Path | None = None
 
     @property
     def omega(self) -> np.ndarray:
@@ -67,7 +71,9 @@ class BemSettings:
         return {"lid": self.lid}
 
     def mesh_label(self, hull) -> str:
-        """How ``hull`` is panelled, for logs."""
+        """How ``hull`` is panelled (or where the coefficients come from), for logs."""
+        if self.file is not None:
+            return f"coefficients from {self.file}"
         opts = self.mesh_options(hull)
         return f"panel size {opts['panel_size']:g} m" if "panel_size" in opts else "panels: the mesh's triangles"
 
@@ -211,8 +217,8 @@ def scene_from_dict(raw: dict, base: Path = Path("."), path: Path | None = None)
     t = _Table("tank", raw.get("tank", {}), ("depth",))
     depth = _depth(t)
     waves = _waves(_Table("waves", raw["waves"], ("type", "height", "period", "phase", "hs", "tp", "gamma", "seed", "spectrum")), depth) if "waves" in raw else None
-    b = _Table("bem", raw.get("bem", {}), ("f_min", "f_max", "n_freq", "panel_size", "lid"))
-    bem = BemSettings(f_min=b.num("f_min", 0.2, 0.0, 20.0, low_open=True), f_max=b.num("f_max", 1.2, 0.0, 20.0, low_open=True),
+    b = _Table("bem", raw.get("bem", {}), ("f_min", "f_max", "n_freq", "panel_size", "lid", "file"))
+    bem = _bem_file(b, base, device, depth) if b.has("file") else BemSettings(f_min=b.num("f_min", 0.2, 0.0, 20.0, low_open=True), f_max=b.num("f_max", 1.2, 0.0, 20.0, low_open=True),
                       n_freq=b.integer("n_freq", 51, 1, 10000), panel_size=b.num("panel_size", 0.05, 1e-4, 10.0),
                       lid=b.flag("lid", True))
     if b.has("panel_size") and not isinstance(device.hull, AxisymmetricHull):
@@ -233,6 +239,28 @@ def scene_from_dict(raw: dict, base: Path = Path("."), path: Path | None = None)
                   depth=depth, bem=bem, run=run, sph=sph, raw=raw, description=s.text("description"))
     _check_consistency(scene)
     return scene
+
+
+def _bem_file(b: _Table, base: Path, device: Device, depth: float) -> BemSettings:
+    """[bem] file: a user's coefficients, read and checked now (finite, the device's DOFs,
+    the scene's rho, g and depth); the band is the file's."""
+    others = [k for k in ("f_min", "f_max", "n_freq", "panel_size", "lid") if b.has(k)]
+    if others:
+        raise SceneError(f"bem.{others[0]}", "does not go with bem.file: the coefficients and their band are the file's")
+    path = base / b.text("file")
+    if not b.text("file"):
+        raise SceneError("bem.file", "is empty; give the path of a coefficient file (relative to the scene)")
+    try:
+        hd = HydroData.read(path, rho=device.rho, g=device.g, depth=depth)
+    except SceneError as exc:
+        raise SceneError("bem.file", f"{exc.field}: {exc.problem}") from None
+    except OSError as exc:
+        raise SceneError("bem.file", f"{path} cannot be read ({exc.strerror or exc})") from None
+    missing = [d for d in device.dofs if d not in hd.dofs]
+    if missing:
+        raise SceneError("bem.file", f"{path} has DOFs {list(hd.dofs)}; the device needs {missing}")
+    f = hd.omega / (2 * np.pi)
+    return BemSettings(f_min=float(f[0]), f_max=float(f[-1]), n_freq=len(f), file=path)
 
 
 def _device(d: _Table, base: Path) -> Device:

@@ -162,7 +162,7 @@ def scene_validity(scene, correction, amplitudes, frequencies, out, dp: float | 
     cached), with the SPH points of the correction; writes <name>_validity.h5 and .png."""
     from pathlib import Path
 
-    from wectool.cache import cached_bem
+    from wectool.cache import scene_hydro
     from wectool.domain import plots
     from wectool.tanks.geometry import RADIATION_DEPTH
 
@@ -171,7 +171,7 @@ def scene_validity(scene, correction, amplitudes, frequencies, out, dp: float | 
     lo, hi = float(np.min(frequencies)), float(np.max(frequencies))
     if lo < b.f_min or hi > b.f_max:
         raise SceneError("validity.frequencies", f"[{lo:g}, {hi:g}] Hz leaves the [bem] band [{b.f_min:g}, {b.f_max:g}] Hz")
-    hydro = cached_bem(scene.device, b.omega, depth=depth, **b.mesh_options(scene.device.hull))
+    hydro = scene_hydro(scene, depth=depth)
     vmap = validity_map(scene.device, hydro, correction, amplitudes, frequencies, dp=dp,
                         sph_records=sph_points(correction))
     out = Path(out)

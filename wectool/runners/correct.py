@@ -77,7 +77,7 @@ def correction_scenes(scene) -> list:
 def run_correction(scene, out=None, progress: bool = True):
     """Run (or reuse) the SPH cases of ``scene`` and write the fitted correction; returns
     (the correction, its path)."""
-    from wectool.cache import cached_bem, cached_sph
+    from wectool.cache import cached_sph, scene_hydro
     from wectool.fast.frequency import FrequencyModel
     from wectool.hybrid.correction import correction_from_runs
     from wectool.tanks.geometry import RADIATION_DEPTH
@@ -93,7 +93,7 @@ def run_correction(scene, out=None, progress: bool = True):
     b = scene.bem
     print(f"[BEM] {scene.device.name}: {b.n_freq} frequencies {b.f_min:g}-{b.f_max:g} Hz, "
           f"{b.mesh_label(scene.device.hull)}, depth {depth:g} m", flush=True)
-    hydro = cached_bem(scene.device, b.omega, depth=depth, **b.mesh_options(scene.device.hull))
+    hydro = scene_hydro(scene, depth=depth)
     records = []
     for i, run in enumerate(runs, 1):
         opts = options(run)
