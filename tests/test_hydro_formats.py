@@ -415,3 +415,12 @@ def test_cli_bem_on_wecopttool_grid(tmp_path):
     assert float(ds["water_depth"]) == 2.0 and float(ds["inertia_matrix"].values[0, 0]) == 858.0
     assert np.all(ds["radiation_damping"].values > 0)
     assert main(["bem", str(tmp_path / "s.toml"), "--harmonics", "0.3", "2.5", "--quiet"]) == 2
+
+
+def test_study_refuses_a_bem_file(tmp_path):
+    from wectool.runners.study import run_study
+
+    constant_heave().to_netcdf(tmp_path / "mine.nc")
+    (tmp_path / "s.toml").write_text(SCENE.format(bem='file = "mine.nc"'))
+    with pytest.raises(SceneError, match="bem.file: the study runs its own BEM"):
+        run_study(tmp_path / "s.toml", out=tmp_path / "o")

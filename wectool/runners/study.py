@@ -125,6 +125,8 @@ def run_study(path, out=None, sph: bool = True, overwrite: bool = False) -> Path
     out.mkdir(parents=True, exist_ok=True)
     log = _Log(7)
     dev, bem = scene.device, scene.bem
+    if bem.file is not None:
+        raise SceneError("bem.file", "the study runs its own BEM at two depths; give it the [bem] band, not a file")
     rad_scene = _sph_radiation_scene(opts)
     f_rad = rad_scene.force.frequency
 
