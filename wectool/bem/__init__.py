@@ -14,15 +14,17 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import numpy as np
 
 from wectool.domain.device import DOF_NAMES
 from wectool.domain.errors import SceneError
+from wectool.bem.mesh import WAVE_RESOLUTION
 
 __all__ = ["solve", "panel_mesh", "summary", "heave_resonance", "hydrostatic_stiffness", "SOLVER_VERSION"]
 
-SOLVER_VERSION = 1  # bump when results change, so that caches keyed on it are invalidated
+SOLVER_VERSION = 2  # bump when results change, so that caches keyed on it are invalidated
 
 
 def panel_mesh(hull, **options):
@@ -71,6 +73,18 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
         ps = opts.get("panel_size") or math.inf
         opts.setdefault("lid_panel_size", min(ps, 0.7 / k_max))
     mesh = _pm(device.hull, **opts)
+    k_panels, k_lid = _resolved_wavenumber(mesh)
+    k_valid = min(k_panels, k_lid)
+    if k_max > k_valid * (1 + 1e-9):
+        f_valid = math.sqrt(k_valid * device.g) / (2 * math.pi)
+        if k_panels <= k_lid:
+            size = float(np.max(mesh.sizes[~mesh.is_lid]))
+            why = (f"K*panel size <= {WAVE_RESOLUTION:g} at the surface; use smaller panels (largest now "
+                   f"{size:.3g} m; the surface panels about {k_valid / k_max:.2f} x as large) or lower f_max")
+        else:
+            why = "the layer above the lid resonates near K = 1/lid depth; put the lid shallower or lower f_max"
+        raise SceneError("bem.f_max", f"the mesh resolves the waves up to {f_valid:.3g} Hz ({why}): the band "
+                         f"{f_valid:.3g}-{omega.max() / (2 * math.pi):.3g} Hz is refused")
     prob = Problem(mesh, dofs, device.center_of_gravity, depth, device.rho, device.g)
     t_setup = time.perf_counter() - t0
     nw, nd, nh = len(omega), len(dofs), len(headings)
@@ -85,6 +99,7 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
             FK[k], DIF[k] = r["FK"], r["DIF"]
         if progress is not None:
             progress(1)
+    _warn_negative_damping(omega, B, dofs)
     a_inf = prob.infinite_frequency() if infinite_frequency else None
     wall = time.perf_counter() - t0
     khs = hydrostatic_stiffness(device, dofs, mesh)
@@ -100,6 +115,28 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
                      excitation_force=FK + DIF, hydrostatic_stiffness=khs, froude_krylov_force=FK,
                      diffraction_force=DIF, added_mass_inf=a_inf, depth=depth, rho=device.rho,
                      g=device.g, mesh=summary, provenance=prov)
+
+
+def _resolved_wavenumber(mesh):
+    """The largest K [1/m] the mesh resolves, (panels, lid): its panels against the wave (see
+    PanelMesh.max_wavenumber), and the layer above the lid, whose first sloshing resonance
+    near K = 1/depth must stay above 3 K (inf without a lid)."""
+    k_lid = math.inf
+    if np.any(mesh.is_lid):
+        k_lid = 1.0 / (3.0 * float(-np.max(mesh.centroids[mesh.is_lid, 2])))
+    return mesh.max_wavenumber(), k_lid
+
+
+def _warn_negative_damping(omega, B, dofs, allowed: float = 0.005):
+    """Warn where a diagonal damping B_jj falls below -``allowed`` of its peak (unphysical)."""
+    for j, dof in enumerate(dofs):
+        b = B[:, j, j]
+        bad = b < -allowed * max(float(np.max(b)), 0.0)
+        if np.any(bad):
+            f = omega[bad] / (2 * math.pi)
+            warnings.warn(f"BEM: the {dof} damping is negative (min {np.min(b):.3g}, peak {np.max(b):.3g}) at "
+                          f"{np.count_nonzero(bad)} frequencies in {f.min():.3g}-{f.max():.3g} Hz: unphysical "
+                          "(irregular frequencies without the lid, or panels too coarse)", stacklevel=3)
 
 
 def hydrostatic_stiffness(device, dofs, mesh=None):

@@ -39,6 +39,12 @@ def _quad_gauss(v, order):
 
 
 
+WAVE_RESOLUTION = 4.0  # largest K*size of a panel at the surface: constant-strength panels
+# follow the wave part of the Green function, which varies on the scale 1/K (measured on the
+# WaveBot at 0.05 m panels: B33 within 0.4 % of its peak of Haskind's k|X|^2/(4 rho g Cg)
+# up to K*size = 6, 1.1 % at 7.4)
+
+
 @dataclass(frozen=True)
 class PanelMesh:
     """Flat panels: vertices (P, 4, 3), normals, centroids, areas, sizes (largest diagonal),
@@ -90,6 +96,23 @@ class PanelMesh:
     @property
     def n_body(self) -> int:
         return int(np.sum(~self.is_lid))
+
+    def max_wavenumber(self, limit: float = WAVE_RESOLUTION) -> float:
+        """The largest deep-water wavenumber K [1/m] the panels resolve: every panel keeps
+        K*size*exp(K*z_top) <= ``limit``, the wave's change across the panel (size: its
+        largest diagonal, z_top: its highest point) weighted by the wave's decay from the
+        surface down to the panel. A panel whose peak size/(e|z_top|) stays below the limit
+        never binds; otherwise its bound is the smaller root, found by bisection."""
+        s = self.sizes
+        z = np.minimum(self.vertices[..., 2].max(axis=1), 0.0)
+        binds = s > limit * math.e * np.abs(z)
+        s, z = s[binds], z[binds]
+        lo, hi = np.zeros_like(s), limit / s  # K s e^{Kz} <= K s: the root lies below limit/s
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            over = mid * s * np.exp(mid * z) > limit
+            hi, lo = np.where(over, mid, hi), np.where(over, lo, mid)
+        return float(lo.min()) if lo.size else math.inf
 
     def without_symmetry(self) -> "PanelMesh":
         """The same panels with the symmetry dropped (one sector), e.g. for checks."""

@@ -5,10 +5,12 @@ SI units, z up, still water at z = 0 (docs/design.md):
     (M + A_inf) z'' + int_0^t K(t - tau) z'(tau) dtau + F_hs(z) = F_exc + F_ext + F_pto + F_visc
 
 The memory integral is the fitted radiation state space of :mod:`wectool.fast.radiation`
-(xi' = Ar xi + Br v, F_rad = -Cr xi) or the direct convolution with K(t)
-(``radiation="convolution"``, for checking). F_hs is -K_hs z or, with nonlinear
-hydrostatics, rho g V(z) - M g from the hull's exact submerged volume; F_visc = -b_f v -
-0.5 rho cd A_p |v| v. The integrator is a fixed-step RK4 over the augmented state (z, v, xi).
+(xi' = Ar xi + Br v, F_rad = -Cr xi) or the direct convolution with K(t); by default the
+state space where its fit meets ``fit_tol`` (0.5 % of max |K|: the power at the
+complex-conjugate optimum moves about as much as K), the convolution otherwise. F_hs is
+-K_hs z or, with nonlinear hydrostatics, rho g V(z) - M g from the hull's exact submerged
+volume; F_visc = -b_f v - 0.5 rho cd A_p |v| v. The integrator is a fixed-step RK4 over the
+augmented state (z, v, xi).
 """
 
 from __future__ import annotations
@@ -25,6 +27,9 @@ from wectool.domain.signals import ramp
 from wectool.domain.waves import IrregularWave, RegularWave
 from wectool.fast.coefficients import Correction, HeaveCoefficients
 from wectool.fast.radiation import fit_radiation, radiation_irf
+
+
+RADIATION_MODES = ("auto", "state_space", "convolution")
 
 
 @njit(cache=True)
@@ -254,16 +259,17 @@ class Cummins:
     ``correction`` object (see wectool.model; a b_f that varies with omega is taken at
     ``omega_ref`` [rad/s]);
     nonlinear_hydrostatics: rho g V(z) - M g from the hull instead of -K_hs z;
-    radiation: "state_space" (fitted, fast) or "convolution" (direct, for checking);
-    fit_tol: the state-space fit error bound; memory: convolution memory [s].
+    radiation: "state_space" (fitted, fast), "convolution" (direct) or "auto" (the state
+    space if its fit meets ``fit_tol``, else the convolution, with a warning naming the fit's
+    order and error); fit_tol: the state-space fit error bound; memory: convolution memory [s].
     """
 
     def __init__(self, device, hydro, pto=None, drag_cd: float = 0.0, drag_area: float | None = None,
                  b_f: float = 0.0, correction=None, nonlinear_hydrostatics: bool = False,
-                 radiation: str = "state_space", fit_tol: float = 0.02, memory: float = 30.0,
+                 radiation: str = "auto", fit_tol: float = 0.005, memory: float = 30.0,
                  z_limit: float = 10.0, omega_ref: float | None = None):
-        if radiation not in ("state_space", "convolution"):
-            raise SceneError("radiation", f"{radiation!r}; allowed 'state_space' or 'convolution'")
+        if radiation not in RADIATION_MODES:
+            raise SceneError("radiation", f"{radiation!r}; allowed {', '.join(map(repr, RADIATION_MODES))}")
         if pto is not None and not getattr(pto, "closed_loop", False):
             raise SceneError("pto", "Cummins pto must be a closed-loop law (PIController); "
                              "pass prescribed forces as run(forcing=...)")
@@ -281,8 +287,13 @@ class Cummins:
         area = device.hydrostatics().waterplane_area if area is None else float(area)
         self.c_drag = 0.5 * device.rho * float(corr.cd or 0.0) * area
         self.b_lin = float(b_lin or 0.0)
+        self.rad = fit_radiation(hydro, tol=fit_tol, warn_miss=radiation == "state_space")
+        if radiation == "auto":
+            radiation = "state_space" if self.rad.meets_tolerance else "convolution"
+            if radiation == "convolution":
+                warnings.warn(f"radiation fit: {self.rad.miss()}: the Cummins model uses the direct "
+                              "convolution with K(t)", stacklevel=2)
         self.radiation_mode = radiation
-        self.rad = fit_radiation(hydro, tol=fit_tol)
         self.a_inf = self.rad.a_inf
         self.memory = check_range("memory", memory, 0.0, low_open=True)
         self.z_limit = z_limit
@@ -337,7 +348,7 @@ class Cummins:
         check_range("run.duration", duration, 0.0, low_open=True)
         check_range("run.dt", dt, 0.0, duration, low_open=True)
         fastest = float(np.max(np.abs(np.linalg.eigvals(self.rad.Ar))))
-        if dt * fastest > 2.5:
+        if self.radiation_mode == "state_space" and dt * fastest > 2.5:
             raise SceneError("run.dt", f"{dt:g} s is too large for the radiation model (fastest pole "
                              f"{fastest:.3g} rad/s); use dt <= {2.5 / fastest:.3g} s")
         n = int(round(duration / dt))
@@ -353,8 +364,8 @@ class Cummins:
         if self.radiation_mode == "state_space":
             done = _run_state_space(n, dt, z0, v0, f_half, self.rad.Ar, self.rad.Br, self.rad.Cr, *common)
         else:
-            a, bb, _, _ = self.hydro.heave()
-            k_half = radiation_irf(self.hydro.omega, bb, t_half[: min(len(t_half), int(2 * self.memory / dt) + 3)])
+            _, bb, _, _ = self.hydro.heave()  # negative B (reported by the fit) counts as 0
+            k_half = radiation_irf(self.hydro.omega, np.maximum(bb, 0.0), t_half[: min(len(t_half), int(2 * self.memory / dt) + 3)])
             k_half = np.concatenate([k_half, np.zeros(len(t_half) - len(k_half))])
             done = _run_convolution(n, dt, z0, v0, f_half, k_half, int(self.memory / dt), *common)
         t = t_half[::2]

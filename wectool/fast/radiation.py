@@ -97,8 +97,8 @@ class RadiationStateSpace:
 
     ``num``/``den`` are P and Q in the normalised variable sigma = s/omega0 (highest power
     first, Q monic) with K(s) = k_scale * P(sigma)/Q(sigma). ``error`` is the fit's
-    max |K_fit - K| / max |K| over the fitted band, ``min_damping`` the smallest Re K_fit(iw)
-    on a wide grid (passive: >= 0).
+    max |K_fit - K| / max |K| over the fitted band (``tol`` the bound it was fitted to),
+    ``min_damping`` the smallest Re K_fit(iw) on a wide grid (passive: >= 0).
     """
 
     Ar: np.ndarray
@@ -113,6 +113,17 @@ class RadiationStateSpace:
     band: tuple
     min_damping: float
     passive: bool
+    tol: float = math.inf
+
+    @property
+    def meets_tolerance(self) -> bool:
+        """Passive and within the tolerance it was fitted to."""
+        return self.passive and self.error <= self.tol
+
+    def miss(self) -> str:
+        """What the fit reached against its tolerance, for reports."""
+        return (f"order {self.order} reaches error {self.error:.3g} (tol {self.tol:g}), "
+                f"min Re K = {self.min_damping:.3g} N s/m")
 
     @property
     def order(self) -> int:
@@ -194,10 +205,15 @@ def _numerator_for(sig, kn, q, n, weight, wide):
 
 
 _FIT_CACHE: dict = {}
+NEGATIVE_DAMPING = 0.005  # B data below -0.5 % of the peak are reported as unphysical
+MAX_ORDER = 16
 
 
-def fit_radiation(hydro, tol: float = 0.02, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
-    """:func:`fit_radiation_uncached` memoised on the heave data (a few fits per process)."""
+def fit_radiation(hydro, tol: float = 0.02, max_order: int = MAX_ORDER, a_inf: float | None = None,
+                  warn_miss: bool = True) -> RadiationStateSpace:
+    """:func:`fit_radiation_uncached` memoised on the heave data (a few fits per process); its
+    warnings are repeated on every call, and a fit that misses ``tol`` is reported with its
+    order and error unless ``warn_miss`` is False (the caller then reports it)."""
     import hashlib
 
     a, b, _, _ = hydro.heave()
@@ -208,16 +224,24 @@ def fit_radiation(hydro, tol: float = 0.02, max_order: int = 12, a_inf: float | 
     if key not in _FIT_CACHE:
         if len(_FIT_CACHE) > 32:
             _FIT_CACHE.clear()
-        _FIT_CACHE[key] = fit_radiation_uncached(hydro, tol, max_order, a_inf)
-    return _FIT_CACHE[key]
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            _FIT_CACHE[key] = (fit_radiation_uncached(hydro, tol, max_order, a_inf), caught)
+    fit, caught = _FIT_CACHE[key]
+    for item in caught:
+        warnings.warn(item.message, stacklevel=2)
+    if warn_miss and not fit.meets_tolerance:
+        warnings.warn(f"radiation fit: {fit.miss()}", stacklevel=2)
+    return fit
 
 
-def fit_radiation_uncached(hydro, tol: float = 0.02, max_order: int = 12, a_inf: float | None = None) -> RadiationStateSpace:
+def fit_radiation_uncached(hydro, tol: float = 0.02, max_order: int = MAX_ORDER,
+                           a_inf: float | None = None) -> RadiationStateSpace:
     """Fit a stable, passive state-space model to K(iw) = B + iw(A - A_inf) over the data band.
 
     Orders 2..max_order are tried; the smallest whose error max|K_fit - K|/max|K| <= ``tol``
     and whose Re K_fit(iw) >= -1e-3 max|K| on [0.01 w_min, 100 w_max] is kept (else the most
-    accurate passive one, with a warning); negative B data (numerical noise) are fitted as 0. Above the band the fit also sees, at half weight,
+    accurate passive one: ``meets_tolerance`` is False); negative B data (numerical noise) are fitted as 0. Above the band the fit also sees, at half weight,
     the power-law tail of B used by :func:`radiation_irf` and its Kramers-Kronig added mass. Unstable poles are reflected into the left half plane and
     the numerator refitted (under Re K >= 0 constraints if needed), so the model is always
     stable and, where the constraints can be met, passive.
@@ -226,9 +250,10 @@ def fit_radiation_uncached(hydro, tol: float = 0.02, max_order: int = 12, a_inf:
     a, b, _, _ = hydro.heave()
     w = hydro.omega
     a_inf = added_mass_inf(hydro) if a_inf is None else float(a_inf)
-    if np.min(b) < -0.01 * np.max(b):
-        warnings.warn(f"radiation fit: B(w) data reach {np.min(b):.3g} N s/m < 0 (unphysical); "
-                      "fitted as 0 there", stacklevel=3)
+    if np.min(b) < -NEGATIVE_DAMPING * np.max(b):
+        f = w[b < -NEGATIVE_DAMPING * np.max(b)] / (2 * np.pi)
+        warnings.warn(f"radiation fit: B(w) data reach {np.min(b):.3g} N s/m < 0 (unphysical; peak "
+                      f"{np.max(b):.3g}) in {f.min():.3g}-{f.max():.3g} Hz; fitted as 0 there", stacklevel=3)
     b = np.maximum(b, 0.0)
     wf = np.linspace(w[0], w[-1], 300)
     af = CubicSpline(w, a)(wf) if len(w) >= 4 else np.interp(wf, w, a)
@@ -265,14 +290,11 @@ def fit_radiation_uncached(hydro, tol: float = 0.02, max_order: int = 12, a_inf:
         if ok:
             break
     _, p, q, err, min_re, ok, n = best
-    if not ok:
-        warnings.warn(f"radiation fit: order {n} reaches error {err:.3g} (tol {tol:g}), "
-                      f"min Re K = {min_re * k_scale:.3g} N s/m", stacklevel=2)
     ah, bh, ch = _real_modal_form(q, p, n)  # in sigma; then s = omega0*sigma
     return RadiationStateSpace(Ar=omega0 * ah, Br=omega0 * bh, Cr=k_scale * ch, a_inf=a_inf, omega0=omega0,
                                k_scale=k_scale, num=np.trim_zeros(p, "f"), den=q, error=err,
                                band=(float(w[0]), float(w[-1])), min_damping=min_re * k_scale,
-                               passive=min_re >= -1e-3)
+                               passive=min_re >= -1e-3, tol=tol)
 
 
 def _real_modal_form(q, p, n):
