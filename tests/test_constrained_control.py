@@ -66,8 +66,8 @@ def test_unlimited_optimum_bem_wavebot(bem_model, wavebot_hydro):
 
 
 def test_force_limit_regular_wave(bem_model):
-    """WecOptTool's tutorial 1 (0.0625 m at 0.3 Hz, 750 N), for orientation: its published
-    optimum is 48.2 W with 10 harmonics; the BEM band here holds 5."""
+    """WecOptTool's tutorial 1 (0.0625 m at 0.3 Hz, 750 N), for orientation: WecOptTool's
+    48.2 W for it uses 10 harmonics; the BEM band here holds 5."""
     opt = optimal_force(bem_model, TUTORIAL, f_max=F_LIMIT)
     assert np.max(np.abs(opt.force(opt.t))) <= F_LIMIT * (1 + 1e-6)
     assert opt.power < 0.5 * opt.power_unlimited
