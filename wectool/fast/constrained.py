@@ -10,9 +10,11 @@ so the best unstructured PTO force is a concave quadratic programme in the V_n: 
 (scipy SLSQP) under |F_pto(t_j)| <= f_max [N] and |z(t_j)| <= z_max [m] at collocation
 points t_j evenly over T. Unlimited, it is complex-conjugate control, P = sum |F_n|^2/(8 Re Zi_n).
 The saturated PI law F = sat(k_pto z + b_pto v, f_max) is solved the same way: the residual
-Zi V - F_exc - DFT[sat(u(t_j))] = 0 on the harmonics (scipy hybr, analytic Jacobian), the
-truncation to the band's harmonics being its only approximation; its gains are optimised by
-Nelder-Mead with an exact penalty on the stroke. Quadratic drag is not part of it.
+Zi V - F_exc - DFT[sat(u(t_j))] = 0 on the harmonics (semi-smooth Newton, scipy hybr as the
+fallback), the truncation to a finite set of harmonics being its only approximation; its
+switching needs harmonics above the hydro band, where Zi comes from the radiation fit (the
+Cummins model's own). Its gains are optimised by Nelder-Mead with an exact penalty on the
+stroke. Quadratic drag is not part of either.
 ``cummins_power`` runs the Cummins model with the same force law (saturated PI in closed
 loop, or the optimal force prescribed) and returns the time-domain mean power.
 """
