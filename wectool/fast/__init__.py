@@ -2,8 +2,9 @@
 
 coefficients (A, B, X interpolated from a HydroData), frequency (impedance, responses,
 power, optimal control), radiation (impulse response, A_inf, the fitted radiation state
-space), closed_loop (the PI loop as an LTI system), cummins (the time-domain solver) and
-gains (k_pto x b_pto studies with a stability verdict per point).
+space), closed_loop (the PI loop as an LTI system), cummins (the time-domain solver), gains
+(k_pto x b_pto studies with a stability verdict per point) and constrained (optimal control
+under PTO force and stroke limits, by harmonic balance).
 """
 
 from wectool.fast.coefficients import Correction, HeaveCoefficients
