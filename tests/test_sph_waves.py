@@ -21,8 +21,8 @@ from wectool.domain.waves import IrregularWave, RegularWave, wavenumber
 
 @pytest.fixture
 def one_thread():
-    """Small SPH cases are bound by the parallel-launch overhead (tens of ms per kernel on
-    a loaded 2-core machine with the OpenMP layer); one thread runs them several times faster."""
+    """Small SPH cases are bound by the parallel-launch overhead (per kernel launch, more than
+    the work itself at a few thousand particles): one thread runs them faster."""
     n = numba.get_num_threads()
     numba.set_num_threads(1)
     yield
