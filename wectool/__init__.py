@@ -8,6 +8,11 @@ Conventions (SI units, z up, still water at z = 0, waves in +x, complex amplitud
 exp(+i*omega*t)) are those of docs/design.md.
 """
 
+import os
+
+# idle OpenMP workers sleep instead of spinning (before numba's layer loads; see wectool.sph.threads)
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 from wectool.domain.control import PIController
 from wectool.domain.device import Device, Hydrostatics, wavebot
 from wectool.domain.errors import InstabilityError, MeshError, SceneError

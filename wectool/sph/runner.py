@@ -35,9 +35,10 @@ from wectool.sph.particles import append_copies, take_columns
 from wectool.sph.physics import RMIN, constants, interact, pressure, refresh_density
 from wectool.sph.ringexchange import exchange_ring_mass
 from wectool.sph.ringsplit import split_heavy_rings
-from wectool.sph.settings import SERIAL_BELOW, Settings
+from wectool.sph.settings import Settings
 from wectool.sph.shifting import shift_particles
 from wectool.sph.stability import check_fixed_dt, check_step
+from wectool.sph.threads import choose
 
 
 class Simulation:
@@ -86,6 +87,7 @@ class Simulation:
         self.forces = {}
         self.settled_forces = {}  # mean load at rest after settle()
         self.wall_time = 0.0
+        self.threads, self.threads_reason = choose(s.threads, n)  # numba threads, and why
         with self._threads():
             self._neighbour_cells()
             self._evaluate()
@@ -128,11 +130,9 @@ class Simulation:
 
     @contextmanager
     def _threads(self):
-        """Small runs go serial: below SERIAL_BELOW particles a parallel launch costs more than it saves."""
-        n = self.settings.threads or (1 if self.particles.n < SERIAL_BELOW else None)
+        """Run the enclosed kernels on ``self.threads`` numba threads (see :mod:`threads`)."""
         before = numba.get_num_threads()
-        if n:
-            numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+        numba.set_num_threads(self.threads)
         try:
             yield
         finally:

@@ -52,7 +52,7 @@ class Settings:
     cell_reach: int = 2  # cells of size 2h/cell_reach; 2 (cells of size h) is fastest
     neighbour_skin: float = 0.05  # pair-list skin in units of 2h (see pairlist); 0: the lists
     # are rebuilt before every force evaluation
-    threads: int | None = None  # numba threads; None: 1 below SERIAL_BELOW particles, else all
+    threads: int | None = None  # numba threads; None: see threads.choose
     axisymmetric: bool = False  # dim 2 only: x is the radius of rings about the z axis
     ring_diffusion: float = 4.6e-4  # axisymmetric: ring-mass exchange, D = this*h*c0 near the
     # axis (see ringexchange; 0 switches it off)

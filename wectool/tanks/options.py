@@ -5,7 +5,8 @@ Keys: preset ("quick" | "paper"), mode ("auto" | "axisymmetric" | "3d"), dp [m],
 trim (default true: a float free in heave is ballasted to its design draft from its load at
 rest), coefsound, coefh, alpha, visco_bound (alpha's factor between fluid and walls, 0 for
 free slip), shifting (coefficient A, 0 for none), cfl, every [s] (output interval), threads
-(numba threads), checkpoint_every [s simulated], checkpoint_wall [s wall] (default 600),
+(numba threads; default $WECTOOL_THREADS, else the CPUs the process may use, see
+wectool.sph.threads), checkpoint_every [s simulated], checkpoint_wall [s wall] (default 600),
 allow_large (default false). A preset fills what the table leaves out; it depends on the
 mode (3D quick: dp 0.10 m, coefsound 6, coefh 1.0, at most 10 s, 12 s in waves; axisymmetric
 quick: dp 0.04 m, 0.05 m for runs over 30 s, coefsound 10, coefh 1.5, shifting 2, visco_bound
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 
 from wectool.domain.errors import SceneError, check_range
 from wectool.sph.settings import Settings
+from wectool.sph.threads import parse
 
 # quick: coarse (at most 10 s simulated in 3D, 12 s in waves: the float's comparison window
 # opens after ~7 s, when the wave front has arrived); paper: the study's dp. 3D quick uses
@@ -85,7 +87,7 @@ class SphOptions:
     def settings(self, depth: float) -> Settings:
         return Settings(dim=2 if self.axisymmetric else 3, dp=self.dp, coefsound=self.coefsound,
                         coefh=self.coefh, alpha=self.alpha, visco_bound=self.visco_bound, shifting=self.shifting, cfl=self.cfl, h_water=depth,
-                        axisymmetric=self.axisymmetric)
+                        axisymmetric=self.axisymmetric, threads=self.threads)
 
 
 def axisymmetric_mode(scene, mode: str) -> bool:
@@ -120,9 +122,7 @@ def options(scene) -> SphOptions:
     duration = check_range("sph.duration", duration, 0.0, 1e5, low_open=True)
     dp_default = base["long_run_dp"] if duration > base.get("long_run", math.inf) else base["dp"]
     dp = check_range("sph.dp", raw.get("dp", dp_default), 0.002, 0.5)
-    threads = raw.get("threads")
-    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
-        raise SceneError("sph.threads", f"{threads!r}; expected an integer >= 1")
+    threads = None if raw.get("threads") is None else parse(raw["threads"], "sph.threads")
     allow_large, trim = raw.get("allow_large", False), raw.get("trim", True)
     for key, value in (("allow_large", allow_large), ("trim", trim)):
         if not isinstance(value, bool):

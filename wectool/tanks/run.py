@@ -26,6 +26,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numba
+
 from wectool.domain.atomicio import move_into_place, remove_stale
 from wectool.domain.errors import InstabilityError, SceneError
 from wectool.sph.output import KINDS, SeriesWriter, sample
@@ -138,10 +140,6 @@ def run_tank(scene, out=None, progress: bool = True, *, resume: bool = False, fo
     from wectool.sph import checkpoint
 
     opts = options(scene)
-    if opts.threads is not None:
-        import numba
-
-        numba.set_num_threads(min(opts.threads, numba.config.NUMBA_NUM_THREADS))
     out = Path(out if out is not None else scene.run.output)
     paths = output_paths(scene, out)
     if resume and paths["partial"].is_file() and not paths["checkpoint"].is_file():
@@ -157,6 +155,8 @@ def run_tank(scene, out=None, progress: bool = True, *, resume: bool = False, fo
     tank = build_tank(scene, opts)
     sim = tank.simulation()
     print(f"{scene.name}: {tank.description}; c0 = {sim.c0:.3g} m/s")
+    print(f"{scene.name}: {sim.threads} numba thread{'s' if sim.threads > 1 else ''} ({sim.threads_reason}; "
+          f"{numba.threading_layer()} threading layer)")
     t_start = 0.0 if saved is None else float(saved["t"])
     est = measured_estimate(sim, opts.duration - t_start, paths["estimate"])
     print(f"{scene.name}: dt = {est['dt']:.3g} s, {est['steps']} steps for {opts.duration - t_start:g} s, "
