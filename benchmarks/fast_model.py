@@ -25,15 +25,15 @@ from pathlib import Path
 import numpy as np
 
 import wectool
-from wectool.domain.signals import MonochromaticForce
 from wectool.domain.control import PIController
 from wectool.domain.hydro import HydroData
 from wectool.domain.metrics import harmonic_fit
-from wectool.fast.frequency import FrequencyModel
-from wectool.hybrid.speedaccuracy import best_of
-from wectool.fast.gains import gain_power, stability_grid
-from wectool.fast.cummins import Cummins
+from wectool.domain.signals import MonochromaticForce
 from wectool.domain.waves import RegularWave
+from wectool.fast.cummins import Cummins
+from wectool.fast.frequency import FrequencyModel
+from wectool.fast.gains import gain_power, stability_grid
+from wectool.hybrid.speedaccuracy import best_of
 
 
 def _hydro(args, device):

@@ -46,14 +46,14 @@ from pathlib import Path
 import numpy as np
 
 from wectool.cache import cached_bem, cached_sph
-from wectool.hybrid.correction import ViscousCorrection, correction_from_runs
-from wectool.fast.frequency import FrequencyModel
 from wectool.domain.plots import speed_accuracy
-from wectool.validation import references
-from wectool.scene import load_scene, scene_from_dict
+from wectool.fast.frequency import FrequencyModel
+from wectool.hybrid.correction import ViscousCorrection, correction_from_runs
 from wectool.hybrid.speedaccuracy import Row, bem_rows, fast_rows, heave_errors, scene_frequency
+from wectool.scene import load_scene, scene_from_dict
 from wectool.tanks.options import options
 from wectool.tanks.run import read_series
+from wectool.validation import references
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = {"Case130": ROOT / "examples" / "case130_radiation.toml", "Case149": ROOT / "examples" / "case149_closed_loop.toml"}

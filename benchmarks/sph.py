@@ -40,7 +40,6 @@ import time
 import tracemalloc
 
 import numba
-
 import numpy as np
 
 from wectool import sph

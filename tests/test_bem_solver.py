@@ -11,8 +11,8 @@ from wectool.bem import heave_resonance, solve
 from wectool.bem.mesh import panel_mesh
 from wectool.bem.solver import Problem
 from wectool.domain.errors import SceneError
-from wectool.validation import cases, references
 from wectool.domain.waves import group_velocity, wavenumber
+from wectool.validation import cases, references
 
 RHO, G = 1000.0, 9.81
 

@@ -11,15 +11,14 @@ import time
 import h5py
 import numpy as np
 import pytest
+from conftest import analytic_hydro
 
 from wectool import wavebot
 from wectool.domain.errors import SceneError
-from wectool.sph import checkpoint
-from wectool.tanks.flume import flume
-from wectool.sph.settings import Settings
 from wectool.domain.waves import RegularWave
-
-from conftest import analytic_hydro
+from wectool.sph import checkpoint
+from wectool.sph.settings import Settings
+from wectool.tanks.flume import flume
 
 # A radiation tank at dp = 0.3 m (1448 particles, ~100 steps to 1 s): float on a PI PTO,
 # driven by a monochromatic force; a checkpoint every 0.1 s of simulated time.

@@ -55,10 +55,10 @@ def test_runs_at_several_amplitudes_recover_the_cummins_drag(tmp_path, wavebot_d
     taken at each run's frequency) at 3 amplitudes x 3 frequencies; the describing-function
     fit over amplitudes returns the Cd and b_f(omega) put in."""
     from wectool.domain.signals import MonochromaticForce
-    from wectool.hybrid.correction import correction_from_runs
     from wectool.fast.coefficients import Correction
-    from wectool.fast.frequency import FrequencyModel
     from wectool.fast.cummins import Cummins
+    from wectool.fast.frequency import FrequencyModel
+    from wectool.hybrid.correction import correction_from_runs
 
     cd = 1.2
     area = wavebot_device.hydrostatics().waterplane_area
@@ -92,10 +92,10 @@ def test_multisine_runs_recover_the_drag_by_stochastic_linearisation(wavebot_dev
     for Gaussian velocity only: a periodic multisine is nearly Gaussian, so Cd comes back
     within 10 % and b_f within 20 %."""
     from wectool.domain.signals import MultisineForce
-    from wectool.hybrid.correction import correction_from_runs
     from wectool.fast.coefficients import Correction
-    from wectool.fast.frequency import FrequencyModel
     from wectool.fast.cummins import Cummins
+    from wectool.fast.frequency import FrequencyModel
+    from wectool.hybrid.correction import correction_from_runs
 
     area = wavebot_device.hydrostatics().waterplane_area
     solver = Cummins(wavebot_device, analytic_wavebot_hydro, correction=Correction(60.0, 1.2, area))
@@ -112,9 +112,9 @@ def test_multisine_runs_recover_the_drag_by_stochastic_linearisation(wavebot_dev
 
 
 def test_a_record_shorter_than_one_period_is_refused():
+    from wectool.domain.errors import SceneError
     from wectool.domain.signals import MonochromaticForce
     from wectool.hybrid.correction import run_observations
-    from wectool.domain.errors import SceneError
 
     t = np.linspace(0, 1.0, 101)
     with pytest.raises(SceneError, match="shorter than one period"):

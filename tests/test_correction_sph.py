@@ -10,14 +10,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wectool.cache import cached_sph
-from wectool.hybrid.correction import correction_from_runs
+from wectool.cache import cached_sph, scene_hydro
 from wectool.domain.metrics import harmonic_fit, index_of_agreement
+from wectool.fast.cummins import Cummins
 from wectool.fast.frequency import FrequencyModel
-from wectool.cache import scene_hydro
+from wectool.hybrid.correction import correction_from_runs
 from wectool.scene import load_scene, scene_from_dict
 from wectool.tanks.run import read_series
-from wectool.fast.cummins import Cummins
 from wectool.validation import references
 
 pytestmark = pytest.mark.slow

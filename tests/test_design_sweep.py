@@ -11,9 +11,9 @@ import h5py
 import numpy as np
 import pytest
 
+from wectool.domain.waves import group_velocity, jonswap, wavenumber
 from wectool.hybrid.design import SweepSettings, design_sweep, evaluate_design, grid_points
 from wectool.validation import references
-from wectool.domain.waves import group_velocity, jonswap, wavenumber
 
 SETTINGS = dict(n_freq=12, panel_size=0.15, nk=12, nb=12)
 
@@ -116,8 +116,8 @@ def test_best_regular_wave_power_reaches_the_heave_absorption_limit(tmp_path):
 
 def test_changed_correction_is_a_different_sweep(tmp_path):
     """Resuming must not mix points computed with an older correction of the same file."""
-    from wectool.hybrid.correction import ViscousCorrection
     from wectool.domain.errors import SceneError
+    from wectool.hybrid.correction import ViscousCorrection
 
     path = tmp_path / "corr.h5"
     ViscousCorrection([100.0], 0.0, 2.4).save(path)

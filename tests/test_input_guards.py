@@ -8,11 +8,11 @@ import h5py
 import numpy as np
 import pytest
 
-from wectool.hybrid.correction import describing_factor, fit_correction
 from wectool.domain.errors import SceneError
 from wectool.domain.hydro import HydroData
 from wectool.domain.metrics import harmonic_fit
 from wectool.domain.waves import IrregularWave, RegularWave, group_velocity, jonswap, wavelength, wavenumber
+from wectool.hybrid.correction import describing_factor, fit_correction
 
 G = 9.81
 NAN, INF = math.nan, math.inf

@@ -5,15 +5,15 @@ import math
 
 import numpy as np
 import pytest
-
 from conftest import A_INF, analytic_k
-from wectool.domain.signals import MultisineForce
+
 from wectool.domain.control import PIController
 from wectool.domain.errors import SceneError
+from wectool.domain.signals import MultisineForce
+from wectool.domain.waves import IrregularWave, group_velocity, wavenumber
 from wectool.fast.coefficients import Correction
 from wectool.fast.frequency import FrequencyModel
 from wectool.validation import references
-from wectool.domain.waves import IrregularWave, group_velocity, wavenumber
 
 CASE149 = PIController(3527.0, -1754.0)
 

@@ -3,10 +3,9 @@
 import numpy as np
 import pytest
 
-from wectool.domain.signals import MonochromaticForce, MultisineForce, TabulatedForce
-
 from wectool.domain.control import PIController
 from wectool.domain.errors import SceneError
+from wectool.domain.signals import MonochromaticForce, MultisineForce, TabulatedForce
 
 
 def test_pi_law_and_saturation():

@@ -12,20 +12,19 @@ import h5py
 import numba
 import numpy as np
 import pytest
+from sph_cases import tank_case
 
 from wectool import sph
 from wectool.domain.atomicio import atomic_path, remove_stale
-from wectool.domain.forces import Force
 from wectool.domain.errors import InstabilityError, SceneError
-from wectool.scene import scene_from_dict
+from wectool.domain.forces import Force
+from wectool.fast.cummins import Cummins
 from wectool.runners.sph import run_scene
+from wectool.scene import scene_from_dict
+from wectool.sph.stability import check_step
 from wectool.tanks import resources
 from wectool.tanks.geometry import build_tank
 from wectool.tanks.options import options
-from wectool.sph.stability import check_step
-from wectool.fast.cummins import Cummins
-
-from sph_cases import tank_case
 
 
 def _still_tank():

@@ -14,14 +14,14 @@ import pytest
 
 from wectool.domain.device import wavebot
 from wectool.domain.errors import SceneError
-from wectool.scene import scene_from_dict
 from wectool.runners.sph import run_scene
-from wectool.tanks.options import options
-from wectool.tanks.run import read_series
+from wectool.scene import scene_from_dict
 from wectool.sph.axisymmetric import ring_masses
 from wectool.sph.bodies import RigidBody, hull_shape
 from wectool.sph.settings import Settings
 from wectool.tanks.geometry import calm_tank
+from wectool.tanks.options import options
+from wectool.tanks.run import read_series
 from wectool.validation import cases
 
 DP = 0.06
@@ -110,8 +110,8 @@ def test_radiated_wave_carries_the_bem_radiation_damping():
     its force) is ~20 % over B: the rest is dissipated at the hull, not radiated."""
     from wectool.bem import solve
     from wectool.domain.metrics import harmonic_fit
-    from wectool.sph.output import Probe, sample
     from wectool.domain.waves import group_velocity, wavenumber
+    from wectool.sph.output import Probe, sample
 
     amp, f, duration, radii = 0.1, 0.6, 8.0, (2.0, 2.5, 3.0, 3.5)
     w, ramp = 2.0 * math.pi * f, 2.0 / f

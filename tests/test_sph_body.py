@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import wectool
-from wectool.domain.signals import MonochromaticForce
 from wectool.domain.control import PIController
+from wectool.domain.signals import MonochromaticForce
 from wectool.sph import Box, Case, Settings, Simulation, fluid_fill, layers_for, solid_layers, tank
 from wectool.sph.bodies import RigidBody, hull_layers, hull_shape, rotation, rotation_vector
 from wectool.tanks.geometry import calm_tank, compressed_height, uncompressed_height

@@ -6,12 +6,11 @@ import math
 import h5py
 import numpy as np
 import pytest
+from sph_cases import tank_case
 
 from wectool import sph
 from wectool.sph import boundaries, kernels, output
 from wectool.sph.neighbours import Periodic
-
-from sph_cases import tank_case
 
 
 @pytest.mark.parametrize("dim", [2, 3])

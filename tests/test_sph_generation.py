@@ -5,10 +5,9 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from sph_cases import tank_case
 
 from wectool import sph
-
-from sph_cases import tank_case
 
 
 def test_mesh_box_matches_analytic_box():

@@ -3,10 +3,9 @@
 import math
 
 import numpy as np
+from sph_cases import tank_case
 
 from wectool import sph
-
-from sph_cases import tank_case
 
 
 def test_standing_wave_period():

@@ -3,12 +3,11 @@ leaving the domain, a collapsing time step -> InstabilityError with advice, neve
 
 import numpy as np
 import pytest
+from sph_cases import dambreak_case, tank_case
 
 from wectool import sph
 from wectool.domain.errors import InstabilityError
 from wectool.sph.stability import check_step
-
-from sph_cases import dambreak_case, tank_case
 
 
 def test_fixed_dt_above_cfl_is_refused():

@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from wectool.domain.errors import SceneError
+from wectool.domain.waves import IrregularWave, RegularWave, wavenumber
 from wectool.sph.damping import DampingZone, Slope, beach, damp_velocities
 from wectool.sph.particles import Particles
 from wectool.sph.reflection import harmonic, reflection_regular, reflection_spectral, separate
 from wectool.sph.wavemaker import Components, Piston, evanescent_wavenumbers, gauge_transfer, stroke_ratio
 from wectool.validation import cases
-from wectool.domain.waves import IrregularWave, RegularWave, wavenumber
 
 
 @pytest.fixture

@@ -20,11 +20,11 @@ import numba
 import numpy as np
 import pytest
 
-from wectool.tanks.flume import flume
+from wectool.domain.waves import RegularWave, group_velocity, wavenumber
 from wectool.sph.output import Probe
 from wectool.sph.settings import Settings
 from wectool.sph.wavemaker import Components
-from wectool.domain.waves import RegularWave, group_velocity, wavenumber
+from wectool.tanks.flume import flume
 
 pytestmark = pytest.mark.slow
 

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 import wectool
+from wectool.runners.sph import run_scene
 from wectool.scene import scene_from_dict
-from wectool.validation import references
 from wectool.tanks.options import AXISYMMETRIC_PRESETS, PRESETS, options
 from wectool.tanks.run import read_series
-from wectool.runners.sph import run_scene
+from wectool.validation import references
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -157,8 +157,8 @@ def test_wave_tank_layout_follows_the_study():
     mirror planes at y = 0 and y = width/2, transverse strip and beach damping."""
     from wectool.sph import Settings
     from wectool.sph.damping import DampingZone
-    from wectool.tanks.geometry import wave_tank
     from wectool.sph.wavemaker import Piston
+    from wectool.tanks.geometry import wave_tank
 
     scene = wectool.load_scene(EXAMPLES / "case149_closed_loop.toml")
     wave = scene.waves

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from wectool.domain.errors import SceneError
-from wectool.scene import scene_from_dict
-from wectool.runners.study import run_study, study_options
-from wectool.validation import references
 from wectool.domain.waves import group_velocity, jonswap, wavenumber
+from wectool.runners.study import run_study, study_options
+from wectool.scene import scene_from_dict
+from wectool.validation import references
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
 

@@ -7,15 +7,15 @@ import math
 import h5py
 import numpy as np
 import pytest
+from conftest import A_INF, analytic_k
 from scipy.optimize import brentq
 
-from conftest import A_INF, analytic_k
 from wectool import wavebot
 from wectool.cli import main
 from wectool.domain.control import PIController
+from wectool.domain.waves import group_velocity, wavenumber
 from wectool.fast.frequency import FrequencyModel
 from wectool.fast.gains import gain_power, gain_study_regular, gain_study_sea, routh_stable, stability_grid
-from wectool.domain.waves import group_velocity, wavenumber
 
 
 @pytest.fixture(scope="module")

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from wectool.domain.signals import MonochromaticForce, MultisineForce
 from wectool.domain.control.sysid import impedance_fft, impedance_lsq, smooth_spectrum
 from wectool.domain.errors import SceneError
 from wectool.domain.metrics import harmonic_fit, index_of_agreement
-from wectool.fast.frequency import FrequencyModel
+from wectool.domain.signals import MonochromaticForce, MultisineForce
 from wectool.fast.cummins import Cummins
+from wectool.fast.frequency import FrequencyModel
 from wectool.validation import references
 
 

@@ -4,17 +4,17 @@ divergent closed loop."""
 
 import numpy as np
 import pytest
-
 from conftest import A_INF, analytic_hydro, analytic_irf, analytic_k
-from wectool.domain.signals import MonochromaticForce
+
 from wectool.domain.control import PIController
 from wectool.domain.errors import InstabilityError
 from wectool.domain.metrics import harmonic_fit
-from wectool.fast.coefficients import Correction
-from wectool.fast.frequency import FrequencyModel
-from wectool.fast.cummins import Cummins
-from wectool.fast.radiation import added_mass_inf, fit_radiation, radiation_irf
+from wectool.domain.signals import MonochromaticForce
 from wectool.domain.waves import IrregularWave
+from wectool.fast.coefficients import Correction
+from wectool.fast.cummins import Cummins
+from wectool.fast.frequency import FrequencyModel
+from wectool.fast.radiation import added_mass_inf, fit_radiation, radiation_irf
 from wectool.validation import cases
 
 CASE130 = MonochromaticForce(800.0, 0.60, ramp_time=5.0)

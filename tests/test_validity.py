@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-
 from conftest import A_INF, analytic_k
+
 from wectool.fast.coefficients import Correction
 from wectool.hybrid.validity import validity_map
 

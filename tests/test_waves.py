@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from wectool.domain.waves import RegularWave, IrregularWave, group_velocity, jonswap, pierson_moskowitz
 from wectool.domain.errors import SceneError
+from wectool.domain.waves import IrregularWave, RegularWave, group_velocity, jonswap, pierson_moskowitz
 from wectool.validation import cases
 
 G = 9.81

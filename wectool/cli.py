@@ -114,8 +114,8 @@ def refuse_existing(paths, overwrite: bool) -> None:
 
 
 def _cmd_gains(args) -> int:
-    from wectool.domain import plots
     from wectool.cache import scene_hydro
+    from wectool.domain import plots
     from wectool.fast.gains import scene_gain_study
 
     scene, out = _scene_and_out(args)
@@ -204,10 +204,10 @@ def _cmd_correct(args) -> int:
 def _cmd_validity(args) -> int:
     import numpy as np
 
-    from wectool.hybrid.correction import ViscousCorrection
     from wectool.fast.coefficients import Correction
-    from wectool.tanks.options import options
+    from wectool.hybrid.correction import ViscousCorrection
     from wectool.hybrid.validity import scene_validity
+    from wectool.tanks.options import options
 
     scene, out = _scene_and_out(args)
     corr = ViscousCorrection.load(args.correction) if args.correction else Correction(b_f=args.b_f, cd=args.cd)

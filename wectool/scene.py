@@ -34,13 +34,12 @@ from pathlib import Path
 
 import numpy as np
 
-from wectool.domain.signals import MonochromaticForce, MultisineForce, TabulatedForce
-
 from wectool.domain.control import PIController
 from wectool.domain.device import DOF_NAMES, Device, wavebot
 from wectool.domain.errors import SceneError, check_range
 from wectool.domain.hull import AxisymmetricHull
 from wectool.domain.hydro import HydroData
+from wectool.domain.signals import MonochromaticForce, MultisineForce, TabulatedForce
 from wectool.domain.waves import IrregularWave, RegularWave
 
 TESTS = ("free_decay", "forced_radiation", "fixed_body_waves", "moving_body_waves")

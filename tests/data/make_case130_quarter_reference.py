@@ -13,8 +13,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from test_sph_axisymmetric import (  # noqa: E402
-    _case130_series, _preset_settings, _quarter_reference, _quarter_settings)
+from test_sph_axisymmetric import _case130_series, _preset_settings, _quarter_reference, _quarter_settings  # noqa: E402
 
 COLUMNS = "t [s], heave [m], heave velocity [m/s], heave force [N], eta at r = 1.5 m [m], eta at r = 2 m [m]"
 

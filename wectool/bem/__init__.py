@@ -18,9 +18,9 @@ import warnings
 
 import numpy as np
 
+from wectool.bem.mesh import WAVE_RESOLUTION
 from wectool.domain.device import DOF_NAMES
 from wectool.domain.errors import SceneError
-from wectool.bem.mesh import WAVE_RESOLUTION
 
 __all__ = ["solve", "panel_mesh", "summary", "heave_resonance", "hydrostatic_stiffness", "SOLVER_VERSION"]
 
@@ -46,9 +46,9 @@ def solve(device, omega, depth=math.inf, dofs=("heave",), headings=(0.0,), progr
     the lid is placed no deeper than 0.3/K_max and its rings are no wider than 0.7/K_max.
     Constant panels need K*panel_size below about 0.5 near the surface for accuracy.
     """
-    from wectool.domain.hydro import HydroData
     from wectool.bem.mesh import panel_mesh as _pm
     from wectool.bem.solver import Problem
+    from wectool.domain.hydro import HydroData
 
     t0 = time.perf_counter()
     omega = np.atleast_1d(np.asarray(omega, dtype=float))

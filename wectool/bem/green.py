@@ -451,7 +451,9 @@ def john_series(R, z, zeta, omega, depth, g=9.81, n_terms=200):
     """John's (1950) eigenfunction series for finite depth, exp(+i omega t): the
     independent reference for R > 0 (converges like exp(-n pi R/h))."""
     from scipy.optimize import brentq
-    from scipy.special import j0 as J0, k0 as K0, y0 as Y0
+    from scipy.special import j0 as J0
+    from scipy.special import k0 as K0
+    from scipy.special import y0 as Y0
 
     from wectool.domain.waves import wavenumber
 

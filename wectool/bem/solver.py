@@ -27,11 +27,11 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
+from wectool.bem import green
+from wectool.bem.mesh import PanelMesh
 from wectool.domain.device import DOF_NAMES
 from wectool.domain.errors import SceneError
 from wectool.domain.waves import wavenumber
-from wectool.bem import green
-from wectool.bem.mesh import PanelMesh
 
 NEAR = 3.0  # 2x2 Gauss points for the wave part within NEAR panel sizes
 NEAR_RANKINE = 10.0  # exact Rankine integrals within NEAR_RANKINE panel sizes (centroid rule

@@ -28,7 +28,6 @@ from wectool.domain.waves import IrregularWave, RegularWave
 from wectool.fast.coefficients import Correction, HeaveCoefficients
 from wectool.fast.radiation import fit_radiation, radiation_irf
 
-
 RADIATION_MODES = ("auto", "state_space", "convolution")
 
 

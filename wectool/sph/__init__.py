@@ -13,7 +13,7 @@ Entry point for the tank builder::
 """
 
 from wectool.sph.boundaries import PrescribedMotion
-from wectool.sph.generator import Box, Case, Cylinder, Mesh, fluid_fill, layers_for, lattice, solid_layers, tank
+from wectool.sph.generator import Box, Case, Cylinder, Mesh, fluid_fill, lattice, layers_for, solid_layers, tank
 from wectool.sph.neighbours import Periodic, Symmetry
 from wectool.sph.output import Probe
 from wectool.sph.particles import Particles

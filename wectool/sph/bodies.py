@@ -46,7 +46,6 @@ from wectool.domain.errors import SceneError
 from wectool.domain.hull import AxisymmetricHull, MeshHull
 from wectool.sph.generator import solid_layers
 
-
 # --- the hull as a particle-generator shape ---------------------------------------------
 
 

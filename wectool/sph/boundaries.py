@@ -32,8 +32,7 @@ import numpy as np
 from numba import njit, prange
 
 from wectool.sph.kernels import wendland, wendland_f
-from wectool.sph.pairs import (AD, AXI, FK, H, MASS, RHO0, clear_ghost_sums, ghost_extrapolation, ghost_sums,
-                               support)
+from wectool.sph.pairs import AD, AXI, FK, MASS, RHO0, H, clear_ghost_sums, ghost_extrapolation, ghost_sums, support
 
 CHUNK = 256
 

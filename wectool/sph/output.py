@@ -19,7 +19,7 @@ from numba import njit, prange
 from wectool.domain.errors import SceneError
 from wectool.sph.kernels import wendland
 from wectool.sph.neighbours import cell_of, strip
-from wectool.sph.physics import AD, AXI, H, MASS
+from wectool.sph.physics import AD, AXI, MASS, H
 
 KINDS = {"pressure": 1, "velocity": 3, "elevation": 1}
 

@@ -49,9 +49,33 @@ from numba import njit, prange
 
 from wectool.sph.kernels import alpha_d, gradient_constant, wendland_f
 from wectool.sph.neighbours import NeighbourList
-from wectool.sph.pairs import (AD, ALPHA, AXI, B, C0, DELTA2HC, ETA2, FK, FOURTAKAS, GZ, H, MASS, RHO0,
-                               RMIN, VISCB, axis_limit, continuity, cylindrical_vr, diffusion, fourtakas_k,
-                               hydrostatic_constant, momentum, support, tait, viscosity_constants)
+from wectool.sph.pairs import (
+    AD,
+    ALPHA,
+    AXI,
+    C0,
+    DELTA2HC,
+    ETA2,
+    FK,
+    FOURTAKAS,
+    GZ,
+    MASS,
+    RHO0,
+    RMIN,
+    VISCB,
+    B,
+    H,
+    axis_limit,
+    continuity,
+    cylindrical_vr,
+    diffusion,
+    fourtakas_k,
+    hydrostatic_constant,
+    momentum,
+    support,
+    tait,
+    viscosity_constants,
+)
 from wectool.sph.settings import Settings
 
 

@@ -50,7 +50,7 @@ from numba import njit, prange
 from wectool.sph.generator import lattice
 from wectool.sph.kernels import gradient_constant, wendland_f
 from wectool.sph.pairlist import sum_threads
-from wectool.sph.pairs import AXI, FK, H, MASS, concentration_terms, support
+from wectool.sph.pairs import AXI, FK, MASS, H, concentration_terms, support
 
 INTERIOR_GRADIENT = 0.005  # |grad C|*dp below this on the lattice: a row whose kernel the surface no longer cuts
 

@@ -16,12 +16,12 @@ import numpy as np
 
 from wectool import sph
 from wectool.bem import heave_resonance, solve
-from wectool.domain.signals import MonochromaticForce
 from wectool.domain.device import AxisymmetricHull, Device, wavebot
 from wectool.domain.metrics import harmonic_fit, index_of_agreement
-from wectool.fast.frequency import FrequencyModel
-from wectool.fast.cummins import Cummins
+from wectool.domain.signals import MonochromaticForce
 from wectool.domain.waves import RegularWave, wavelength, wavenumber
+from wectool.fast.cummins import Cummins
+from wectool.fast.frequency import FrequencyModel
 from wectool.validation import references
 
 RHO, G = 1000.0, 9.81
@@ -321,8 +321,8 @@ def flume_wave(height: float = 0.045, period: float = 1.5, depth: float = 0.3, d
     wavemaker theory (Biesel's transfer function) within 0.1 %, and one wavelength away the
     developed wave has the target height within 20 % (H = 1.5 dp); the mean level stays
     within 5 mm."""
-    from wectool.tanks.flume import flume
     from wectool.sph.wavemaker import stroke_ratio
+    from wectool.tanks.flume import flume
 
     wave = RegularWave(height, period, depth=depth)
     dp = depth / 10
@@ -426,10 +426,10 @@ def case130_axisymmetric(preset: str = "quick", out=None) -> Comparison:
     velocity (the study: 0.96 against the experiment at dp 3 cm)."""
     import tempfile
 
-    from wectool.scene import scene_from_dict
     from wectool.hybrid.comparison import fast_prediction
-    from wectool.tanks.run import read_series
     from wectool.runners.sph import run_scene
+    from wectool.scene import scene_from_dict
+    from wectool.tanks.run import read_series
 
     study = references.wavebot_study()
     case = study["radiation_monochromatic_case130_mask3"]
