@@ -304,3 +304,14 @@ def test_mesh_scene_bem_from_the_command_line(tmp_path):
         assert getattr(mesh, name)[0, 0, 0] == pytest.approx(getattr(axi, name)[0, 0, 0], rel=0.05), name
     scene.write_text(text.replace("n_freq = 1\n", "n_freq = 1\npanel_size = 0.1\n"))
     assert main(["info", str(scene)]) == 2
+
+
+def test_run_method_choices_are_the_runners():
+    """`wectool run --method` offers exactly the methods wectool.runners.METHODS can run (the
+    parser names them without importing the models)."""
+    from wectool.cli import build_parser
+    from wectool.runners import METHODS
+
+    run = next(a for a in build_parser()._subparsers._group_actions[0].choices["run"]._actions
+               if "--method" in a.option_strings)
+    assert sorted(run.choices) == sorted(METHODS)
