@@ -1,6 +1,8 @@
-"""The thread count of an SPH run: CPUs of the affinity mask, [sph] threads, $WECTOOL_THREADS,
-the numba cap, bad values refused, the run using the count it chose, and OpenMP's idle
-workers sleeping (the speed it buys, quiet and with a core taken: benchmarks/sph_threads.py)."""
+"""The thread count of an SPH run: its slots from the CPUs of the affinity mask, [sph] threads,
+$WECTOOL_THREADS, the numba cap, bad values refused; sums that do not depend on how many
+threads run the slots; the governor that picks the live count by measured step time; and
+OpenMP's idle workers spinning briefly (the speed all this buys, quiet and with a core taken:
+benchmarks/sph_threads.py)."""
 
 from __future__ import annotations
 
@@ -9,11 +11,12 @@ import subprocess
 import sys
 
 import numba
+import numpy as np
 import pytest
 
 from wectool import sph
 from wectool.domain.errors import SceneError
-from wectool.sph import threads
+from wectool.sph import pairlist, threads
 from wectool.sph.settings import SERIAL_BELOW
 
 
@@ -27,15 +30,15 @@ def pool(monkeypatch):
 
 def test_default_is_the_cpus_this_process_may_use(pool):
     pool.setattr(threads.os, "sched_getaffinity", lambda pid: {2, 5, 7})
-    n, why = threads.choose(None, 50_000)
-    assert n == 3 and "3 CPUs" in why
+    n, why, explicit = threads.choose(None, 50_000)
+    assert n == 3 and "3 CPUs" in why and not explicit
 
 
 def test_environment_overrides_the_affinity_and_the_scene_overrides_both(pool):
     pool.setenv(threads.ENV, " 5 ")
     assert threads.choose(None, 50_000, affinity={0, 1})[0] == 5
-    assert threads.choose(None, 10, affinity={0, 1}) == (5, f"${threads.ENV}")  # explicit: even when small
-    assert threads.choose(2, 50_000, affinity={0, 1}) == (2, "[sph] threads")
+    assert threads.choose(None, 10, affinity={0, 1}) == (5, f"${threads.ENV}", True)  # even when small
+    assert threads.choose(2, 50_000, affinity={0, 1}) == (2, "[sph] threads", True)
     pool.setenv(threads.ENV, "")  # empty counts as unset
     assert threads.choose(None, 50_000, affinity={0, 1, 2, 3})[0] == 4
 
@@ -50,7 +53,7 @@ def test_never_above_numbas_pool(pool, source):
     pool.setattr(numba.config, "NUMBA_NUM_THREADS", 2)
     if source == "env":
         pool.setenv(threads.ENV, "16")
-    n, why = threads.choose(16 if source == "option" else None, 50_000, affinity=set(range(16)))
+    n, why, _ = threads.choose(16 if source == "option" else None, 50_000, affinity=set(range(16)))
     assert n == 2 and "NUMBA_NUM_THREADS = 2" in why
 
 
@@ -89,13 +92,108 @@ def test_the_run_uses_its_count_and_gives_numba_back_its_own(monkeypatch):
     assert _column(numba.config.NUMBA_NUM_THREADS).threads == numba.config.NUMBA_NUM_THREADS
 
 
-@pytest.mark.parametrize("user, expected", [(None, "PASSIVE"), ("ACTIVE", "ACTIVE")])
-def test_openmp_workers_wait_passively_unless_the_user_says_otherwise(user, expected):
-    """Spinning workers of a static partition hold a core another process needs (a run with
-    a core taken goes slower on all cores than on one); the user's own policy is kept."""
-    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
-    if user is not None:
-        env["OMP_WAIT_POLICY"] = user
-    out = subprocess.run([sys.executable, "-c", "import os, wectool; print(os.environ['OMP_WAIT_POLICY'])"],
-                         env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == expected
+@pytest.mark.parametrize("user, expected", [({}, ("ACTIVE", "1000")), ({"OMP_WAIT_POLICY": "PASSIVE"}, ("PASSIVE", "")),
+                                            ({"GOMP_SPINCOUNT": "5"}, ("", "5"))])
+def test_openmp_workers_spin_briefly_unless_the_user_says_otherwise(user, expected):
+    """A small case's parallel regions are tens of microseconds apart: workers that sleep
+    at once pay a wake-up per region, workers that spin for long hold a core another
+    process needs; the user's own policy is kept."""
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+    env.update(user)
+    out = subprocess.run([sys.executable, "-c", "import os, wectool; print(os.environ.get('OMP_WAIT_POLICY', ''), "
+                          "os.environ.get('GOMP_SPINCOUNT', ''), sep=',')"], env=env, capture_output=True, text=True,
+                         check=True)
+    assert tuple(out.stdout.strip().split(",")) == expected
+
+
+class FakeClock:
+    """A clock whose step time [s] depends on the governor's live thread count."""
+
+    def __init__(self, pace):
+        self.pace, self.now, self.governor = pace, 0.0, None
+
+    def __call__(self):
+        return self.now
+
+    def step(self):
+        self.governor.started()
+        self.now += self.pace[self.governor.threads]
+        self.governor.finished()
+
+
+def _governed(pace, slots, steps):
+    clock = FakeClock(pace)
+    clock.governor = g = threads.Governor(slots, clock=clock)
+    for _ in range(steps):
+        clock.step()
+    return g
+
+
+def test_governor_keeps_every_thread_on_quiet_cores():
+    pace = {1: 0.010, 2: 0.0055}  # two threads 1.8x faster
+    g = _governed(pace, 2, 2000)
+    wall = sum(k * pace[n] for n, k in g.steps.items())
+    assert g.settled == 2 and wall < 1.03 * 2000 * pace[2] and g.interval == g.LAST_PROBE
+
+
+def test_governor_falls_back_when_a_core_is_taken():
+    """Two threads sharing a core with another process: slower than one (0.7x)."""
+    pace = {1: 0.010, 2: 0.014}
+    g = _governed(pace, 2, 2000)
+    wall = sum(k * pace[n] for n, k in g.steps.items())
+    assert g.settled == 1 and wall < 1.03 * 2000 * pace[1]  # the trials cost under 3 % of the run
+
+
+def test_governor_follows_the_load_and_steps_through_the_divisors():
+    clock = FakeClock({1: 0.010, 2: 0.0056, 4: 0.0031, 8: 0.0020})
+    clock.governor = g = threads.Governor(8, clock=clock)
+    for _ in range(2000):
+        clock.step()
+    assert g.candidates == [8, 4, 2, 1] and g.settled == 8
+    clock.pace[8] = 0.012  # another process takes cores: 4 threads are now the fastest
+    for _ in range(4000):
+        clock.step()
+    assert g.settled == 4
+    clock.pace[8] = 0.0020  # and frees them
+    for _ in range(8000):
+        clock.step()
+    assert g.settled == 8
+
+
+def test_an_explicit_count_is_not_governed(pool):
+    pool.setenv(threads.ENV, "2")
+    sim = _column(None)
+    assert sim.threads == 2 and not sim.governor.adaptive and sim.governor.threads == 2
+
+
+def test_target_slots_split_the_list_entries_evenly():
+    rng = np.random.default_rng(3)
+    counts = rng.integers(0, 90, 5000)
+    off = np.concatenate(([0], np.cumsum(counts)))
+    for slots in (1, 2, 3, 7):
+        b = pairlist.target_slots(off, slots)
+        assert b[0] == 0 and b[-1] == 5000 and np.all(np.diff(b) >= 0)
+        share = np.diff(off[b])
+        assert np.all(np.abs(share - off[-1] / slots) <= counts.max())
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs a pool of two numba threads")
+def test_sums_do_not_depend_on_the_live_thread_count():
+    """A run of two slots gives the same bits on one thread as on two: the pair sums
+    (interactions, shifting) are added per slot in slot order, whoever runs the slot."""
+    runs = []
+    for live in (1, 2):
+        s = sph.Settings(dim=2, dp=0.02, threads=2, shifting=0.01, neighbour_skin=0.0)  # lists built every step
+        case = sph.Case(2, 0.02)
+        case.add_fluid(sph.fluid_fill(sph.Box((0, 0, 0), (0.3, 0, 0.4)), 0.02, 2), surface=0.4)  # a dam break
+        case.add_boundary("tank", *sph.tank_walls((0, 0, 0), (0.8, 0, 0.6), 0.02, 2, sph.layers_for(s.h, 0.02)))
+        sim = sph.Simulation(case, s)
+        sim.governor.threads = live
+        seen = []
+        sim.hooks.append(lambda s, t, dt: seen.append(numba.get_num_threads()))
+        for _ in range(30):
+            sim.step()
+        assert set(seen) == {live}
+        runs.append((sim.particles.pos.copy(), sim.particles.rho.copy(), sim.ace.copy()))
+    for a, b in zip(*runs):
+        assert np.array_equal(a, b)

@@ -111,15 +111,15 @@ def restore(sim, path) -> dict:
     """Put the state of checkpoint ``path`` into ``sim`` (a Simulation freshly built from
     the same case and settings) and return the checkpoint's ``extra`` dict.
 
-    At the same number of numba threads the restored run is bit-identical to the
-    uninterrupted one (tests: the radiation tank with 1 thread, a 2D flume with 1 and 2):
+    With the same slots (see :mod:`threads`) the restored run is bit-identical to the
+    uninterrupted one (tests: the radiation tank with 1 slot, a 2D flume with 1 and 2):
     the state is in the order of the last pair-list build, whose positions it holds
     (``built_pos``): the stable cell sort of those leaves it in place, and the neighbour
     view and pair lists are rebuilt there with the same halos, then refilled with the
-    saved values. At another thread count the pair sums are added in another order (the
-    interaction kernel's per-thread partial sums), so the run differs from the
-    uninterrupted one in the last bits from the first step on, as any two runs at
-    different thread counts do.
+    saved values. However many threads run the slots, the sums are the same. With other
+    slots the pair sums are added in another order (the per-slot partial sums), so the
+    run differs from the uninterrupted one in the last bits from the first step on, as
+    any two runs with different slots do.
     """
     state = load(path)
     saved_n = state["particles"]["rho"].shape[0]

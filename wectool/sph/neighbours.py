@@ -101,6 +101,7 @@ class NeighbourList:
     r_min: float = 0.0  # axisymmetric: radius floor of the weights [m]
     pairs: tuple = ()  # (off, idx): interaction list of the fluid targets (pairlist)
     ghost_pairs: tuple = ()  # (off, idx): ghost list of the boundary particles (mDBC)
+    slots: np.ndarray = None  # the interaction list's runs of targets (pairlist.target_slots)
 
     @property
     def nb(self) -> int:

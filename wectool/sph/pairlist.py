@@ -143,10 +143,20 @@ def drift(pos, pos0, ghost, gnode0, nb, lo, inv, ncx, ncy, ncz):
     return math.sqrt(d2.max()), math.sqrt(g2.max()), nout
 
 
+def target_slots(off, slots: int) -> np.ndarray:
+    """Bounds (slots + 1,) int64 that split the targets of the CSR list ``off`` into
+    ``slots`` runs of consecutive targets with about equal numbers of entries (list
+    positions: target k of the list is bounds[s] <= k < bounds[s + 1] for slot s)."""
+    entries = off[-1]
+    cuts = np.searchsorted(off, entries * np.arange(1, slots) / slots, side="left")
+    return np.concatenate(([0], np.minimum(cuts, off.shape[0] - 1), [off.shape[0] - 1])).astype(np.int64)
+
+
 @njit(cache=True, parallel=True)
-def sum_threads(acc):
-    """Per-thread accumulators acc (threads, n, c) of a pair-symmetric kernel over the
-    interaction lists, summed over the threads in thread order: (n, c)."""
+def sum_slots(acc):
+    """Per-slot accumulators acc (slots, n, c) of a pair-symmetric kernel over the
+    interaction lists, summed over the slots in slot order: (n, c). The sums depend on the
+    slots, not on how many threads ran them."""
     out = np.empty((acc.shape[1], acc.shape[2]))
     for k in prange(acc.shape[1]):
         for c in range(acc.shape[2]):

@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 from numba import njit, prange
 
@@ -124,7 +123,7 @@ _AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 @njit(cache=True, parallel=True)
 def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, fluid_halos, off,
-             idx, cst, threads, ace, drho, viscmax, nfluid):
+             idx, cst, bounds, ace, drho, viscmax, nfluid):
     """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity.
 
     Every pair term is evaluated once and applied to both particles (the pair terms are
@@ -135,8 +134,9 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     sees a's image itself): the candidates idx[off[a - nb]:off[a - nb + 1]] of its
     interaction list (:mod:`pairlist`), of which those within 2h are pairs; view entries
     from ``fluid_halos`` on are fluid halos. Boundary targets do not loop: their sums are
-    the reactions of the fluid-boundary pairs. Reactions go to per-thread accumulators
-    (race-free; ``threads`` = numba.get_num_threads() of the caller), summed at the end.
+    the reactions of the fluid-boundary pairs. Reactions go to per-slot accumulators, one per
+    run of targets bounds[s] <= a - nb < bounds[s + 1] (:func:`pairlist.target_slots`),
+    summed in slot order at the end: race-free, and the same sums on any number of threads.
 
     Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): particle k weighs m*nw[k], its
     mass per unit meridian area, in the sums of its partners, and continuity takes the
@@ -157,80 +157,82 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     hydro = hydrostatic_constant(cst)
     n = pos.shape[1]
     axi, rmin = cst[AXI] != 0.0, cst[RMIN]
-    acc = np.zeros((threads, n, 8))  # threads = numba.get_num_threads() of the caller
-    for i in prange(nb, n):
-        mine = acc[numba.get_thread_id()]
-        xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
-        ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
-        rhoi = rho[i]
-        invri = 1.0 / rhoi
-        pi = tait(rhoi, rho0, b)
-        mi = m * nw[i] if axi else m
-        ki = fourtakas_k(rho0, invri)
-        inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
-        ta = xi * inv_xi  # r_a/max(r_a, r_min): 1 beyond r_min
-        ax = ay = az = dr = vmax = 0.0
-        cnt = 0
-        for e in range(off[i - nb], off[i - nb + 1]):
-            jj = idx[e]
-            j = np.uint64(jj)  # unsigned: no negative-index wraparound per access
-            dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
-            r2 = dx * dx + dy * dy + dz * dz
-            if r2 >= h2x4 or r2 < 1e-18:
-                continue
-            # real boundary, real fluid, boundary halo, fluid halo
-            blk = 0 if jj < nb else (1 if jj < n else (2 if jj < fluid_halos else 3))
-            fluid = (blk & 1) == 1
-            f = wendland_f(math.sqrt(r2) * invh, fk)  # F(r)
-            mj = m * nw[j] if axi else m
-            uj, vj, wj = nvel[0, j], nvel[1, j], nvel[2, j]
-            vr = (ui - uj) * dx + (vi - vj) * dy + (wi - wj) * dz
-            rhoj = nrho[j]
-            invrj = 1.0 / rhoj
-            inv_r2 = 1.0 / (r2 + eta2)
-            coef, mu = momentum(f, pi, npres[j], rhoi, rhoj, invri, invrj, vr, inv_r2,
-                                visc if fluid else visc_wall)
-            vmax = max(vmax, -h * mu)
-            ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
-            if axi:  # cylindrical divergence (see axisymmetric), for a and for b
-                lim = axis_limit(ui, wi, uj, wj, dx, dz)
-                ci = cylindrical_vr(ui, wi, uj, wj, dx, dz, ta, npos[0, j] * inv_xi, lim)
-                xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]  # x_a as b sees it
-                rb = pos[0, src[j]]
-                inv_rb = 1.0 / max(rb, rmin)
-                ck = cylindrical_vr(uj, wj, ui, wi, -dx, -dz, rb * inv_rb, xa * inv_rb, lim)
-            ddiff = 0.0
-            if fluid:
-                cnt += 1
-                ddiff = diffusion(rhoi, rhoj, ki, fourtakas_k(rho0, invrj), dz, f, r2, inv_r2, d2hc,
-                                  hydro)
-            ax -= mj * coef * dx
-            ay -= mj * coef * dy
-            az -= mj * coef * dz
-            dr += continuity(mj, f, ci, ddiff, invrj)
-            if blk == 3:
-                continue
-            k = jj
-            fx = fy = fz = mi * coef
-            if axi and not fluid:  # a boundary ring: the pair's ring is sqrt(r_a r_b) (axisymmetric)
-                fx = fy = fz = mi * coef * math.sqrt(max(xi, rmin) * inv_rb)
-            if blk == 2:  # a boundary halo: its real particle, mirrored
-                k = src[j]
-                fx *= flip[0, j]
-                fy *= flip[1, j]
-                fz *= flip[2, j]
-            mine[k, _AX] += fx * dx
-            mine[k, _AY] += fy * dy
-            mine[k, _AZ] += fz * dz
-            mine[k, _DR] += continuity(mi, f, ck, -ddiff, invri)
-            mine[k, _VM] = max(mine[k, _VM], -h * mu)
-            mine[k, _CNT] += 1.0
-        mine[i, _AX] += ax
-        mine[i, _AY] += ay
-        mine[i, _AZ] += az
-        mine[i, _DR] += dr
-        mine[i, _VM] = max(mine[i, _VM], vmax)
-        mine[i, _CNT] += cnt
+    slots = bounds.shape[0] - 1
+    acc = np.zeros((slots, n, 8))
+    for slot in prange(slots):  # fixed runs of targets: the sums do not depend on the threads
+        mine = acc[slot]
+        for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
+            xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
+            ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
+            rhoi = rho[i]
+            invri = 1.0 / rhoi
+            pi = tait(rhoi, rho0, b)
+            mi = m * nw[i] if axi else m
+            ki = fourtakas_k(rho0, invri)
+            inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
+            ta = xi * inv_xi  # r_a/max(r_a, r_min): 1 beyond r_min
+            ax = ay = az = dr = vmax = 0.0
+            cnt = 0
+            for e in range(off[i - nb], off[i - nb + 1]):
+                jj = idx[e]
+                j = np.uint64(jj)  # unsigned: no negative-index wraparound per access
+                dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= h2x4 or r2 < 1e-18:
+                    continue
+                # real boundary, real fluid, boundary halo, fluid halo
+                blk = 0 if jj < nb else (1 if jj < n else (2 if jj < fluid_halos else 3))
+                fluid = (blk & 1) == 1
+                f = wendland_f(math.sqrt(r2) * invh, fk)  # F(r)
+                mj = m * nw[j] if axi else m
+                uj, vj, wj = nvel[0, j], nvel[1, j], nvel[2, j]
+                vr = (ui - uj) * dx + (vi - vj) * dy + (wi - wj) * dz
+                rhoj = nrho[j]
+                invrj = 1.0 / rhoj
+                inv_r2 = 1.0 / (r2 + eta2)
+                coef, mu = momentum(f, pi, npres[j], rhoi, rhoj, invri, invrj, vr, inv_r2,
+                                    visc if fluid else visc_wall)
+                vmax = max(vmax, -h * mu)
+                ci = ck = vr  # v_ab.r_ab in the continuity of a and of b
+                if axi:  # cylindrical divergence (see axisymmetric), for a and for b
+                    lim = axis_limit(ui, wi, uj, wj, dx, dz)
+                    ci = cylindrical_vr(ui, wi, uj, wj, dx, dz, ta, npos[0, j] * inv_xi, lim)
+                    xa = xi if blk != 2 else flip[0, j] * xi + shift[0, j]  # x_a as b sees it
+                    rb = pos[0, src[j]]
+                    inv_rb = 1.0 / max(rb, rmin)
+                    ck = cylindrical_vr(uj, wj, ui, wi, -dx, -dz, rb * inv_rb, xa * inv_rb, lim)
+                ddiff = 0.0
+                if fluid:
+                    cnt += 1
+                    ddiff = diffusion(rhoi, rhoj, ki, fourtakas_k(rho0, invrj), dz, f, r2, inv_r2, d2hc,
+                                      hydro)
+                ax -= mj * coef * dx
+                ay -= mj * coef * dy
+                az -= mj * coef * dz
+                dr += continuity(mj, f, ci, ddiff, invrj)
+                if blk == 3:
+                    continue
+                k = jj
+                fx = fy = fz = mi * coef
+                if axi and not fluid:  # a boundary ring: the pair's ring is sqrt(r_a r_b) (axisymmetric)
+                    fx = fy = fz = mi * coef * math.sqrt(max(xi, rmin) * inv_rb)
+                if blk == 2:  # a boundary halo: its real particle, mirrored
+                    k = src[j]
+                    fx *= flip[0, j]
+                    fy *= flip[1, j]
+                    fz *= flip[2, j]
+                mine[k, _AX] += fx * dx
+                mine[k, _AY] += fy * dy
+                mine[k, _AZ] += fz * dz
+                mine[k, _DR] += continuity(mi, f, ck, -ddiff, invri)
+                mine[k, _VM] = max(mine[k, _VM], -h * mu)
+                mine[k, _CNT] += 1.0
+            mine[i, _AX] += ax
+            mine[i, _AY] += ay
+            mine[i, _AZ] += az
+            mine[i, _DR] += dr
+            mine[i, _VM] = max(mine[i, _VM], vmax)
+            mine[i, _CNT] += cnt
     for i in prange(n):
         ax = ay = az = dr = vmax = cnt = 0.0
         for t in range(acc.shape[0]):

@@ -32,58 +32,59 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 from numba import njit, prange
 
 from wectool.sph.kernels import wendland_f
-from wectool.sph.pairlist import sum_threads
+from wectool.sph.pairlist import sum_slots
 from wectool.sph.physics import FK
 
 
 @njit(cache=True, parallel=True)
 def ring_exchange_rates(vel, r0, nb, n, npos, src, fluid_halos, off, idx, h, fk, dp2, r_min, diffusivity,
-                        threads, rate, momentum):
+                        bounds, rate, momentum):
     """rate[a] = dr0_a/dt [m/s] and momentum[:, a] = d(r0_a*v_a)/dt [m^2/s^2] (r and z) of
     the fluid particles (a >= nb) from the exchange with their fluid neighbours, over the
     interaction lists as in :func:`physics.interact` (the view's first n entries are the
     real particles; a real fluid pair b > a both ways, a fluid halo one-sided: its real
-    particle sees a's image itself); diffusivity = ring_diffusion*h*c0 [m^2/s]; ``threads``
-    = numba.get_num_threads() of the caller."""
+    particle sees a's image itself); diffusivity = ring_diffusion*h*c0 [m^2/s]; ``bounds``
+    the runs of targets of the per-slot sums (:func:`pairlist.target_slots`)."""
     h2x4, invh = 4.0 * h * h, 1.0 / h
-    acc = np.zeros((threads, n - nb, 3))
-    for i in prange(nb, n):
-        mine = acc[numba.get_thread_id()]
-        xi, yi, zi = npos[0, i], npos[1, i], npos[2, i]
-        ri = max(xi, r_min)
-        wi = r0[i] / ri
-        ar = du = dw = 0.0
-        for e in range(off[i - nb], off[i - nb + 1]):
-            jj = idx[e]
-            if jj < nb or (n <= jj < fluid_halos):  # boundary entries, real or halo
-                continue
-            j = np.uint64(jj)
-            dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
-            r2 = dx * dx + dy * dy + dz * dz
-            if r2 >= h2x4 or r2 < 1e-18:
-                continue
-            k = src[j]
-            rk = max(npos[0, k], r_min)
-            mean_r = max(0.5 * (ri + rk), h)
-            q = diffusivity * (h / mean_r) ** 2 * dp2 * (ri + rk) \
-                * -wendland_f(math.sqrt(r2) * invh, fk) * (r0[k] / rk - wi)
-            d = k if q > 0.0 else i  # the donor: the mass carries its velocity
-            ar += q
-            du += q * vel[0, d]
-            dw += q * vel[2, d]
-            if jj < n:  # a real partner: the opposite trade
-                mine[jj - nb, 0] -= q
-                mine[jj - nb, 1] -= q * vel[0, d]
-                mine[jj - nb, 2] -= q * vel[2, d]
-        mine[i - nb, 0] += ar
-        mine[i - nb, 1] += du
-        mine[i - nb, 2] += dw
-    total = sum_threads(acc)
+    slots = bounds.shape[0] - 1
+    acc = np.zeros((slots, n - nb, 3))
+    for slot in prange(slots):  # fixed runs of targets (pairlist.target_slots)
+        mine = acc[slot]
+        for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
+            xi, yi, zi = npos[0, i], npos[1, i], npos[2, i]
+            ri = max(xi, r_min)
+            wi = r0[i] / ri
+            ar = du = dw = 0.0
+            for e in range(off[i - nb], off[i - nb + 1]):
+                jj = idx[e]
+                if jj < nb or (n <= jj < fluid_halos):  # boundary entries, real or halo
+                    continue
+                j = np.uint64(jj)
+                dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= h2x4 or r2 < 1e-18:
+                    continue
+                k = src[j]
+                rk = max(npos[0, k], r_min)
+                mean_r = max(0.5 * (ri + rk), h)
+                q = diffusivity * (h / mean_r) ** 2 * dp2 * (ri + rk) \
+                    * -wendland_f(math.sqrt(r2) * invh, fk) * (r0[k] / rk - wi)
+                d = k if q > 0.0 else i  # the donor: the mass carries its velocity
+                ar += q
+                du += q * vel[0, d]
+                dw += q * vel[2, d]
+                if jj < n:  # a real partner: the opposite trade
+                    mine[jj - nb, 0] -= q
+                    mine[jj - nb, 1] -= q * vel[0, d]
+                    mine[jj - nb, 2] -= q * vel[2, d]
+            mine[i - nb, 0] += ar
+            mine[i - nb, 1] += du
+            mine[i - nb, 2] += dw
+    total = sum_slots(acc)
     for k in prange(n - nb):
         rate[nb + k] = total[k, 0]
         momentum[0, nb + k] = total[k, 1]
@@ -107,6 +108,6 @@ def exchange_ring_mass(sim) -> None:
     p, s, nl = sim.particles, sim.settings, sim.neighbours
     nl.refresh(p)  # the view's positions (the mirror images across the axis) for this state
     ring_exchange_rates(p.vel, p.r0, p.nb, p.n, nl.pos, nl.src, nl.fluid_halos, *nl.pairs, s.h, sim.cst[FK],
-                        s.dp * s.dp, sim.r_min, s.ring_diffusion * s.h * sim.c0, numba.get_num_threads(),
+                        s.dp * s.dp, sim.r_min, s.ring_diffusion * s.h * sim.c0, nl.slots,
                         sim.ring_rate, sim.ring_momentum)
     apply_ring_exchange(p.r0, p.vel, p.nb, sim.ring_rate, sim.ring_momentum, sim.dt)

@@ -31,7 +31,7 @@ from wectool.sph.gpu.resident import Resident
 from wectool.sph.integrators import Symplectic, Verlet, cfl_dt, cfl_limit
 from wectool.sph.neighbours import CellGrid, Symmetry, build, sort_particles
 from wectool.sph.output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
-from wectool.sph.pairlist import drift, pair_lists
+from wectool.sph.pairlist import drift, pair_lists, target_slots
 from wectool.sph.particles import append_copies, take_columns
 from wectool.sph.physics import RMIN, constants, interact, pressure, refresh_density
 from wectool.sph.ringexchange import exchange_ring_mass
@@ -39,7 +39,7 @@ from wectool.sph.ringsplit import split_heavy_rings
 from wectool.sph.settings import Settings
 from wectool.sph.shifting import shift_particles
 from wectool.sph.stability import check_fixed_dt, check_step
-from wectool.sph.threads import choose
+from wectool.sph.threads import Governor, choose
 
 
 class Simulation:
@@ -95,7 +95,8 @@ class Simulation:
         self.forces = {}
         self.settled_forces = {}  # mean load at rest after settle()
         self.wall_time = 0.0
-        self.threads, self.threads_reason = choose(s.threads, n)  # numba threads, and why
+        slots, self.threads_reason, explicit = choose(s.threads, n)  # the run's slots, and why
+        self.governor = Governor(slots, adaptive=not explicit)  # the live count (see threads)
         self.device = None  # the CUDA backend's arrays (gpu.launch.DeviceRun), made at its first evaluation
         with self._threads():
             self._neighbour_cells()
@@ -106,7 +107,10 @@ class Simulation:
     def step(self) -> float:
         """Advance one time step; returns dt [s]."""
         with self._threads():
-            return self._step()
+            self.governor.started()
+            dt = self._step()
+            self.governor.finished()
+            return dt
 
     def _step(self) -> float:
         if self.device is not None:  # the CUDA backend: the same step on the device-resident state
@@ -139,11 +143,16 @@ class Simulation:
         self.wall_time += time.perf_counter() - t0
         return dt
 
+    @property
+    def threads(self) -> int:
+        """The run's slots: the most threads it runs on (see :mod:`threads`)."""
+        return self.governor.slots
+
     @contextmanager
     def _threads(self):
-        """Run the enclosed kernels on ``self.threads`` numba threads (see :mod:`threads`)."""
+        """Run the enclosed kernels on the governor's live count of numba threads."""
         before = numba.get_num_threads()
-        numba.set_num_threads(self.threads)
+        numba.set_num_threads(self.governor.threads)
         try:
             yield
         finally:
@@ -197,6 +206,7 @@ class Simulation:
         if s.backend == "cpu":  # (the CUDA backend sorts the view into cells on the device)
             nl.pairs, nl.ghost_pairs = pair_lists(nl, p.n, p.nb, 2.0 * s.h + self.skin,
                                                   self.built_ghosts if s.boundary == "mdbc" else None)
+            nl.slots = target_slots(nl.pairs[0], self.governor.slots)
         if now is not None:
             p.pos[...] = take_columns(now, perm)
             nl.refresh(p)
@@ -229,7 +239,7 @@ class Simulation:
                          *nl.ghost_pairs, cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
-                 nl.shift, nl.fluid_halos, *nl.pairs, cst, numba.get_num_threads(), self.ace,
+                 nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, self.ace,
                  self.drho, self.viscmax, self.nfluid)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
@@ -438,7 +448,7 @@ class Simulation:
 
     # -- checkpoints (wectool.sph.checkpoint) --------------------------------------------
 
-    VIEW_STRUCTURE = ("src", "flip", "shift", "start")  # rebuilt identically from the state
+    VIEW_STRUCTURE = ("src", "flip", "shift", "start", "slots")  # rebuilt identically from the state
 
     def state(self) -> dict:
         """The dynamic state after a step: every set field of the particles, the run's

@@ -43,13 +43,12 @@ from __future__ import annotations
 import functools
 import math
 
-import numba
 import numpy as np
 from numba import njit, prange
 
 from wectool.sph.generator import lattice
 from wectool.sph.kernels import gradient_constant, wendland_f
-from wectool.sph.pairlist import sum_threads
+from wectool.sph.pairlist import sum_slots
 from wectool.sph.pairs import AXI, FK, MASS, H, concentration_terms, support
 
 INTERIOR_GRADIENT = 0.005  # |grad C|*dp below this on the lattice: a row whose kernel the surface no longer cuts
@@ -78,48 +77,50 @@ def free_surface_div(dim: int, h_over_dp: float) -> float:
 
 
 @njit(cache=True, parallel=True)
-def concentration_gradient(nb, n, npos, nrho, nw, off, idx, cst, threads, grad, divr):
+def concentration_gradient(nb, n, npos, nrho, nw, off, idx, cst, bounds, grad, divr):
     """grad[:, a - nb] = grad C_a [1/m] and divr[a - nb] = div r_a of the fluid particles
     (the view's first n entries are the real particles), pair-symmetric over the
     interaction lists as in :func:`physics.interact` (fluid b > a both ways, boundary
-    entries and fluid halos one-sided); ``threads`` = numba.get_num_threads() of the
-    caller."""
+    entries and fluid halos one-sided); ``bounds``: the runs of targets of the per-slot
+    sums (:func:`pairlist.target_slots`)."""
     m, fk = cst[MASS], cst[FK]
     axi = cst[AXI] != 0.0
     h2x4, invh = support(cst[H])
     nf = n - nb
-    acc = np.zeros((threads, nf, 4))
-    for i in prange(nb, n):
-        mine = acc[numba.get_thread_id()]
-        xi, yi, zi = npos[0, i], npos[1, i], npos[2, i]
-        vi = m * nw[i] / nrho[i] if axi else m / nrho[i]
-        gx = gy = gz = dv = 0.0
-        for e in range(off[i - nb], off[i - nb + 1]):
-            jj = idx[e]
-            j = np.uint64(jj)
-            dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
-            r2 = dx * dx + dy * dy + dz * dz
-            if r2 >= h2x4 or r2 < 1e-18:
-                continue
-            f = wendland_f(math.sqrt(r2) * invh, fk)
-            vj = m * nw[j] / nrho[j] if axi else m / nrho[j]
-            tx, ty, tz, td = concentration_terms(vj, f, dx, dy, dz, r2)
-            gx += tx
-            gy += ty
-            gz += tz
-            dv -= td
-            if nb <= jj < n:  # a real fluid partner: its own sums (halos see a's image)
-                k = jj - nb
-                tx, ty, tz, td = concentration_terms(vi, f, dx, dy, dz, r2)
-                mine[k, 0] -= tx
-                mine[k, 1] -= ty
-                mine[k, 2] -= tz
-                mine[k, 3] -= td
-        mine[i - nb, 0] += gx
-        mine[i - nb, 1] += gy
-        mine[i - nb, 2] += gz
-        mine[i - nb, 3] += dv
-    total = sum_threads(acc)
+    slots = bounds.shape[0] - 1
+    acc = np.zeros((slots, nf, 4))
+    for slot in prange(slots):  # fixed runs of targets (pairlist.target_slots)
+        mine = acc[slot]
+        for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
+            xi, yi, zi = npos[0, i], npos[1, i], npos[2, i]
+            vi = m * nw[i] / nrho[i] if axi else m / nrho[i]
+            gx = gy = gz = dv = 0.0
+            for e in range(off[i - nb], off[i - nb + 1]):
+                jj = idx[e]
+                j = np.uint64(jj)
+                dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= h2x4 or r2 < 1e-18:
+                    continue
+                f = wendland_f(math.sqrt(r2) * invh, fk)
+                vj = m * nw[j] / nrho[j] if axi else m / nrho[j]
+                tx, ty, tz, td = concentration_terms(vj, f, dx, dy, dz, r2)
+                gx += tx
+                gy += ty
+                gz += tz
+                dv -= td
+                if nb <= jj < n:  # a real fluid partner: its own sums (halos see a's image)
+                    k = jj - nb
+                    tx, ty, tz, td = concentration_terms(vi, f, dx, dy, dz, r2)
+                    mine[k, 0] -= tx
+                    mine[k, 1] -= ty
+                    mine[k, 2] -= tz
+                    mine[k, 3] -= td
+            mine[i - nb, 0] += gx
+            mine[i - nb, 1] += gy
+            mine[i - nb, 2] += gz
+            mine[i - nb, 3] += dv
+    total = sum_slots(acc)
     for k in prange(nf):
         for c in range(3):
             grad[c, k] = total[k, c]
@@ -154,6 +155,6 @@ def shift_particles(sim, dt: float) -> float:
     nf = p.n - p.nb
     grad, divr = np.zeros((3, nf)), np.zeros(nf)
     concentration_gradient(p.nb, p.n, nl.pos, nl.rho, nl.w, *nl.pairs, sim.cst,
-                           numba.get_num_threads(), grad, divr)
+                           nl.slots, grad, divr)
     return apply_shift(p.pos, p.vel, p.nb, grad, divr, s.shifting * s.h * dt,
                        free_surface_div(s.dim, round(s.h / s.dp, 6)))

@@ -1,23 +1,34 @@
 """How many numba threads an SPH run uses, and why.
 
-The count is the number of CPUs this process may run on (``os.sched_getaffinity``: a
-``taskset``, cgroup or job scheduler that grants fewer cores than the machine has is
-respected), overridden by the scene's ``[sph] threads`` or, without it, by the environment
-variable ``WECTOOL_THREADS``; never above ``numba.config.NUMBA_NUM_THREADS`` (the pool numba
-starts). Below ``SERIAL_BELOW`` particles a run without an explicit count goes serial (a
-parallel launch costs more than it saves there).
+The run's **slots** are fixed at its start: the number of CPUs this process may run on
+(``os.sched_getaffinity``: a ``taskset``, cgroup or job scheduler that grants fewer cores
+than the machine has is respected), overridden by the scene's ``[sph] threads`` or, without
+it, by the environment variable ``WECTOOL_THREADS``; never above
+``numba.config.NUMBA_NUM_THREADS`` (the pool numba starts). Below ``SERIAL_BELOW`` particles
+a run without an explicit count has one slot (a parallel launch costs more than it saves
+there). The pair loops split their targets into that many runs of about equal list length
+(:func:`pairlist.target_slots`) and sum the runs' accumulators in slot order, so a run's
+numbers depend on its slots, never on how many threads execute them.
 
-Importing ``wectool`` sets ``OMP_WAIT_POLICY=PASSIVE`` for this process unless the user set it
-(before any parallel kernel loads numba's OpenMP layer): idle workers sleep instead of spinning,
-so a thread that finishes its share of a parallel loop (numba's static partition) gives its core
-back to the thread still working when another process holds one of the cores. The schedule stays
-static, so a run at a given thread count sums its per-thread accumulators in the same order
-every time (bit-identical checkpoint resumes).
+That frees the **live** thread count: a :class:`Governor` runs each step on a divisor of
+the slots and picks the divisor by measured wall time per step. It measures windows of
+about ``WINDOW`` s, tries a neighbouring count for one window every so often (the interval
+doubles while the trials lose, up to ``LAST_PROBE`` windows) and keeps the faster. On
+quiet cores it keeps them all; when another process takes a core, a thread that waits for
+the one sharing a core makes every parallel region slower than one thread, and the
+governor falls back to fewer threads. An explicit count (option or environment) fixes the
+live count as well.
+
+Importing ``wectool`` sets ``OMP_WAIT_POLICY=ACTIVE`` with ``GOMP_SPINCOUNT=1000`` for this
+process unless the user set either (before any parallel kernel loads numba's OpenMP
+layer): an idle worker spins about ten microseconds for the next parallel region, which a
+small case's many short regions need, and then sleeps, giving its core back.
 """
 
 from __future__ import annotations
 
 import os
+import time
 
 import numba
 
@@ -36,23 +47,92 @@ def parse(value, field: str) -> int:
 
 
 def choose(option: int | None = None, particles: int | None = None, *, environ=None,
-           affinity=None) -> tuple[int, str]:
-    """(threads, why) for a run: ``option`` (the scene's [sph] threads / Settings.threads),
+           affinity=None) -> tuple[int, str, bool]:
+    """(slots, why, explicit) for a run: ``option`` (the scene's [sph] threads / Settings.threads),
     else $WECTOOL_THREADS, else 1 below SERIAL_BELOW ``particles``, else the CPUs of
     ``affinity`` (default: ``os.sched_getaffinity(0)``); capped at NUMBA_NUM_THREADS.
-    ``environ`` defaults to ``os.environ``."""
+    ``environ`` defaults to ``os.environ``; ``explicit``: the count came from the option or
+    the environment."""
     environ = os.environ if environ is None else environ
+    explicit = True
     if option is not None:
         n, why = parse(option, "sph.threads"), "[sph] threads"
     elif environ.get(ENV, "").strip():
         text = environ[ENV].strip()
         n, why = parse(int(text) if text.isdigit() else text, ENV), f"${ENV}"
     elif particles is not None and particles < SERIAL_BELOW:
+        explicit = False
         n, why = 1, f"{particles} particles < {SERIAL_BELOW}: serial"
     else:
+        explicit = False
         cpus = os.sched_getaffinity(0) if affinity is None else affinity
         n, why = len(cpus), f"{len(cpus)} CPUs this process may use"
     cap = numba.config.NUMBA_NUM_THREADS
     if n > cap:
         n, why = cap, f"{why} ({n}), capped at NUMBA_NUM_THREADS = {cap}"
-    return n, why
+    return n, why, explicit
+
+
+class Governor:
+    """The live thread count of a run: a divisor of ``slots``, chosen by measured wall time
+    per step when ``adaptive`` (see the module); ``clock`` [s] is time.perf_counter."""
+
+    WINDOW = 0.05  # wall time of a measurement window [s]
+    MIN_STEPS = 2  # steps of a window, at least
+    FIRST_PROBE, LAST_PROBE = 1, 32  # windows between trials of another count
+    MARGIN = 0.05  # a trial count must be this much faster (fraction of the step time)
+
+    def __init__(self, slots: int, adaptive: bool = True, clock=time.perf_counter):
+        self.slots = slots
+        self.candidates = [d for d in range(slots, 0, -1) if slots % d == 0]
+        self.adaptive = adaptive and len(self.candidates) > 1
+        self.settled = self.threads = slots  # the kept count, and the count of this window
+        self.interval = self.wait = self.FIRST_PROBE
+        self.pace = {}  # count -> wall time per step of its last window [s]
+        self.steps = dict.fromkeys(self.candidates, 0)  # steps run at each count
+        self.switches = 0
+        self._upward = False  # the direction of the next trial
+        self._clock, self._t0, self._n = clock, None, 0
+
+    def started(self) -> None:
+        """A step begins (at self.threads threads)."""
+        if self._t0 is None:
+            self._t0 = self._clock()
+
+    def finished(self) -> None:
+        """The step begun at :meth:`started` has ended."""
+        self.steps[self.threads] += 1
+        self._n += 1
+        elapsed = self._clock() - self._t0
+        if not self.adaptive or self._n < self.MIN_STEPS or elapsed < self.WINDOW:
+            return
+        self.pace[self.threads] = elapsed / self._n
+        self._t0, self._n = None, 0
+        if self.threads != self.settled:  # a trial window ended: keep the faster
+            if self.pace[self.threads] < (1.0 - self.MARGIN) * self.pace[self.settled]:
+                self.settled, self.interval = self.threads, self.FIRST_PROBE
+                self.switches += 1
+            else:
+                self.interval = min(2 * self.interval, self.LAST_PROBE)
+            self.threads, self.wait = self.settled, self.interval
+            return
+        self.wait -= 1
+        if self.wait <= 0:
+            self.threads = self._neighbour()
+
+    def _neighbour(self) -> int:
+        """The count to try next: one divisor up or down from the kept one, alternating."""
+        k = self.candidates.index(self.settled)  # (descending)
+        up, down = self.candidates[k - 1] if k > 0 else None, \
+            self.candidates[k + 1] if k + 1 < len(self.candidates) else None
+        self._upward = not self._upward
+        if (self._upward and up is not None) or down is None:
+            return up
+        return down
+
+    def summary(self) -> str:
+        """The steps run at each count, for the run log."""
+        total = max(1, sum(self.steps.values()))
+        shares = ", ".join(f"{n} thread{'s' if n > 1 else ''} {100 * k / total:.0f} %"
+                           for n, k in self.steps.items() if k)
+        return f"{shares} of {total} steps" + (f" ({self.switches} switches)" if self.adaptive else "")

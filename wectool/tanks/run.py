@@ -157,8 +157,10 @@ def run_tank(scene, out=None, progress: bool = True, *, resume: bool = False, fo
     tank = tank or build_tank(scene, opts)
     sim = tank.simulation()
     print(f"{scene.name}: {tank.description}; c0 = {sim.c0:.3g} m/s")
+    live = "a count among " + "/".join(map(str, sim.governor.candidates)) + " by measured step time" \
+        if sim.governor.adaptive else "fixed"
     print(f"{scene.name}: {sim.threads} numba thread{'s' if sim.threads > 1 else ''} ({sim.threads_reason}; "
-          f"{numba.threading_layer()} threading layer)")
+          f"{numba.threading_layer()} threading layer; live: {live})")
     t_start = 0.0 if saved is None else float(saved["t"])
     est = measured_estimate(sim, opts.duration - t_start, paths["estimate"])
     print(f"{scene.name}: dt = {est['dt']:.3g} s, {est['steps']} steps for {opts.duration - t_start:g} s, "
@@ -194,6 +196,7 @@ def run_tank(scene, out=None, progress: bool = True, *, resume: bool = False, fo
         rec.close({"steps": sim.steps, "wall_s": wall, "t_end": sim.t,
                    "particle_steps_per_s": sim.particles.n * sim.steps / max(wall, 1e-9)})
     series = move_into_place(paths["partial"], paths["series"])
+    print(f"{scene.name}: {sim.steps} steps in {wall:.1f} s; threads: {sim.governor.summary()}", flush=True)
     title = f"{scene.name}: SPH dp = {opts.dp:g} m ({opts.preset})" + (
         "" if failure is None else f", stopped at t = {sim.t:.2f} s")
     if failure is not None:
