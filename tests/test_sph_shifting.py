@@ -8,7 +8,6 @@ moved off its lattice site, and the free surface, which is left alone.
 
 import math
 
-import numba
 import numpy as np
 import pytest
 
@@ -41,7 +40,7 @@ def _block(axisymmetric=False, moved=None, speed=1.0, coefh=1.0, dim=2):
 def _gradient(sim):
     p, nl = sim.particles, sim.neighbours
     grad, divr = np.zeros((3, p.n - p.nb)), np.zeros(p.n - p.nb)
-    concentration_gradient(p.nb, p.n, nl.pos, nl.rho, nl.w, *nl.pairs, sim.cst, numba.get_num_threads(),
+    concentration_gradient(p.nb, p.n, nl.pos, nl.rho, nl.w, *nl.pairs, sim.cst, nl.slots,
                            grad, divr)
     return grad, divr
 
