@@ -58,6 +58,7 @@ def main(argv=None):
     ap.add_argument("scene", nargs="?", default="examples/case004_fixed.toml")
     ap.add_argument("--steps", type=int, default=None, help="timed steps (default 150, --quick 20)")
     ap.add_argument("--quick", action="store_true", help="20 timed steps")
+    ap.add_argument("--dp", type=float, default=None, help="particle spacing [m] (default: the scene's)")
     args = ap.parse_args(argv)
     steps = args.steps or (20 if args.quick else 150)
     numba.set_num_threads(1)
@@ -68,8 +69,10 @@ def main(argv=None):
     from wectool.tanks.options import options
 
     scene = load_scene(args.scene)
+    scene.sph["threads"] = 1
+    if args.dp is not None:
+        scene.sph["dp"] = args.dp
     sim = build_tank(scene, options(scene)).simulation()
-    sim.settings.threads = 1
     for _ in range(3):
         sim.step()
     table, calls = collections.defaultdict(float), collections.Counter()

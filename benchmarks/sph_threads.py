@@ -6,14 +6,18 @@ dp 0.012 m, h/dp 1.73, DBC, symplectic: about 136k particles) and the design stu
 run (examples/case130_radiation.toml at [sph] dp = 0.05, built as ``wectool run`` builds it:
 wectool.tanks.options.options, build_tank; no settling). Each case runs in a fresh process
 (the thread count and numba's threading layer are per process), once with
-WECTOOL_THREADS=1 and once with the default (wectool.sph.threads), on a quiet machine and
+WECTOOL_THREADS=1 and once with the default (wectool.sph.threads: every CPU as slots, the
+live count chosen by the governor from measured step times), on a quiet machine and
 with a competing busy process (``python -c "while True: pass"``, started before and killed
 after each loaded run; ``--pin`` pins it to the first CPU of this process). A run is timed
 over ``--steps`` steps after 3 warm-up steps (numba cache, first pair lists). ``--env
 KEY=VALUE`` sets a variable in the measured processes (e.g. NUMBA_THREADING_LAYER).
 
-    python benchmarks/sph_threads.py            # 3D: 60 steps, r-z: 1500 steps
-    python benchmarks/sph_threads.py --quick    # 3D: 15 steps, r-z: 300 steps; under a minute
+    python benchmarks/sph_threads.py            # 3D: 100 steps, r-z: 6000 steps
+    python benchmarks/sph_threads.py --quick    # 3D: 30 steps, r-z: 1500 steps; about a minute
+
+The governor's trials of another count cost a few per cent of a short run (the first
+windows try often); the full run shows the long-run ratio.
 
 Last lines, ``name: value unit``: ``sph_threads_default`` (the default count) [threads],
 ``sph_threads_<case>_{quiet,loaded}_{1,default}`` (wall time per step) [ms] and
@@ -67,6 +71,7 @@ def worker(case: str, steps: int) -> None:
         sim.step()
     wall = time.perf_counter() - t0
     print(json.dumps({"ms": 1e3 * wall / steps, "threads": sim.threads, "why": sim.threads_reason,
+                      "live": sim.governor.summary(),
                       "particles": sim.particles.n, "layer": numba.threading_layer()}))
 
 
@@ -104,7 +109,7 @@ def main(argv=None) -> None:
         worker(args.worker, args.steps)
         return
     env = dict(kv.split("=", 1) for kv in args.env)
-    steps = {"3d_dambreak": 15 if args.quick else 60, "rz_case130": 300 if args.quick else 1500}
+    steps = {"3d_dambreak": 30 if args.quick else 100, "rz_case130": 1500 if args.quick else 6000}
     lines, default = [], None
     for case in args.cases:
         ms = {}
@@ -122,7 +127,7 @@ def main(argv=None) -> None:
                 if not one:
                     default = r["threads"]
                 print(f"{case:12s} {load:6s} {r['threads']} thread(s) ({r['why']}; {r['layer']}): {r['particles']} particles, "
-                      f"{r['ms']:.2f} ms/step", flush=True)
+                      f"{r['ms']:.2f} ms/step; {r['live']}", flush=True)
         for (load, key), v in ms.items():
             lines.append(f"sph_threads_{case}_{load}_{key}: {v:.3f} ms")
         for load in ("quiet", "loaded"):

@@ -14,7 +14,7 @@ import pytest
 from wectool.sph.generator import Case, lattice
 from wectool.sph.runner import Simulation
 from wectool.sph.settings import Settings
-from wectool.sph.shifting import concentration_gradient, free_surface_div, shift_particles
+from wectool.sph.shifting import free_surface_div, shift_particles
 
 DP = 0.05
 
@@ -38,11 +38,10 @@ def _block(axisymmetric=False, moved=None, speed=1.0, coefh=1.0, dim=2):
 
 
 def _gradient(sim):
-    p, nl = sim.particles, sim.neighbours
-    grad, divr = np.zeros((3, p.n - p.nb)), np.zeros(p.n - p.nb)
-    concentration_gradient(p.nb, p.n, nl.pos, nl.rho, nl.w, *nl.pairs, sim.cst, nl.slots,
-                           grad, divr)
-    return grad, divr
+    """grad C and div r of the fluid particles at the current state: the interaction pass of
+    an evaluation whose view a step's shift reads (the symplectic corrector's)."""
+    sim._evaluate(corrector=True)
+    return sim.shift_grad, sim.shift_divr
 
 
 def _inside(pos, margin):

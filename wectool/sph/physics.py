@@ -48,6 +48,7 @@ from numba import njit, prange
 
 from wectool.sph.kernels import alpha_d, gradient_constant, wendland_f
 from wectool.sph.neighbours import NeighbourList
+from wectool.sph.pairlist import sum_slots
 from wectool.sph.pairs import (
     AD,
     ALPHA,
@@ -65,6 +66,7 @@ from wectool.sph.pairs import (
     B,
     H,
     axis_limit,
+    concentration_terms,
     continuity,
     cylindrical_vr,
     diffusion,
@@ -123,8 +125,9 @@ _AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 @njit(cache=True, parallel=True)
 def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, fluid_halos, off,
-             idx, cst, bounds, ace, drho, viscmax, nfluid):
-    """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity.
+             idx, cst, bounds, ace, drho, viscmax, nfluid, gradient, grad, divr):
+    """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity, and
+    with ``gradient`` the particle concentration's gradient for the shifting.
 
     Every pair term is evaluated once and applied to both particles (the pair terms are
     antisymmetric in r_ab, symmetric in v_ab.r_ab): fluid target a visits the fluid
@@ -147,6 +150,10 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     sqrt(r~_a/r~_k), so the force on the ring, M_k*dv_k/dt, is that of the pair's ring of
     radius sqrt(r_a*r_k) (the ring integral of the 3D kernel, :mod:`axisymmetric`).
 
+    With ``gradient``, also grad[:, a - nb] = grad C_a [1/m] and divr[a - nb] = div r_a of
+    the fluid particles (:mod:`shifting`, the terms of :func:`pairs.concentration_terms`,
+    V_b = m_b/rho_b over every entry, the reactions to real fluid partners only).
+
     Writes ace (3, n) [m/s^2, no gravity], drho (n,) [kg/m^3/s], viscmax (n,) = max |mu_ab|
     [m/s] for the viscous time-step limit and nfluid (n,) = fluid neighbours within 2h.
     """
@@ -159,8 +166,9 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     axi, rmin = cst[AXI] != 0.0, cst[RMIN]
     slots = bounds.shape[0] - 1
     acc = np.zeros((slots, n, 8))
+    conc = np.zeros((slots, n - nb if gradient else 0, 4))  # grad C, div r (shifting)
     for slot in prange(slots):  # fixed runs of targets: the sums do not depend on the threads
-        mine = acc[slot]
+        mine, mine_c = acc[slot], conc[slot]
         for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
             xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
             ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
@@ -171,7 +179,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
             ki = fourtakas_k(rho0, invri)
             inv_xi = 1.0 / max(xi, rmin) if axi else 0.0
             ta = xi * inv_xi  # r_a/max(r_a, r_min): 1 beyond r_min
-            ax = ay = az = dr = vmax = 0.0
+            ax = ay = az = dr = vmax = gx = gy = gz = dv = 0.0
             cnt = 0
             for e in range(off[i - nb], off[i - nb + 1]):
                 jj = idx[e]
@@ -210,6 +218,18 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
                 ay -= mj * coef * dy
                 az -= mj * coef * dz
                 dr += continuity(mj, f, ci, ddiff, invrj)
+                if gradient:
+                    tx, ty, tz, td = concentration_terms(mj / rhoj, f, dx, dy, dz, r2)
+                    gx += tx
+                    gy += ty
+                    gz += tz
+                    dv -= td
+                    if blk == 1:  # a real fluid partner: its own sums (halos see a's image)
+                        tx, ty, tz, td = concentration_terms(mi / rhoi, f, dx, dy, dz, r2)
+                        mine_c[jj - nb, 0] -= tx
+                        mine_c[jj - nb, 1] -= ty
+                        mine_c[jj - nb, 2] -= tz
+                        mine_c[jj - nb, 3] -= td
                 if blk == 3:
                     continue
                 k = jj
@@ -233,6 +253,11 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
             mine[i, _DR] += dr
             mine[i, _VM] = max(mine[i, _VM], vmax)
             mine[i, _CNT] += cnt
+            if gradient:
+                mine_c[i - nb, 0] += gx
+                mine_c[i - nb, 1] += gy
+                mine_c[i - nb, 2] += gz
+                mine_c[i - nb, 3] += dv
     for i in prange(n):
         ax = ay = az = dr = vmax = cnt = 0.0
         for t in range(acc.shape[0]):
@@ -246,3 +271,9 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
         drho[i] = dr
         viscmax[i] = vmax
         nfluid[i] = int(cnt)
+    if gradient:
+        total = sum_slots(conc)
+        for k in prange(n - nb):
+            for c in range(3):
+                grad[c, k] = total[k, c]
+            divr[k] = total[k, 3]

@@ -87,6 +87,7 @@ class Simulation:
         n = self.particles.n
         self.ace, self.drho = np.zeros((3, n)), np.zeros(n)
         self.viscmax, self.nfluid = np.zeros(n), np.ones(n, np.int64)
+        self.shift_grad, self.shift_divr = np.zeros((3, 0)), np.zeros(0)  # see shifting
         m = n if s.axisymmetric else 0
         self.ring_rate, self.ring_momentum = np.zeros(m), np.zeros((3, m))  # see ringexchange
         self.gravity = np.array([0.0, 0.0, -s.gravity])
@@ -222,16 +223,23 @@ class Simulation:
         """Forces at the current state: the evaluation of the settings' backend (view
         refresh, boundary update, interactions, group forces, gravity). The symplectic
         corrector's evaluation (``corrector``) keeps the predictor's mDBC boundary densities
-        (advanced by their continuity rate) unless ``settings.mdbc_corrector``."""
+        (advanced by their continuity rate) unless ``settings.mdbc_corrector``. With
+        shifting, the evaluation whose view the step's shift reads (the corrector's, or
+        the Verlet step's) also gives the concentration gradient (shift_grad, shift_divr)."""
         s = self.settings
-        self.PAIR_LOOPS[s.backend](self, s.boundary == "mdbc" and (s.mdbc_corrector or not corrector))
+        gradient = s.shifting > 0.0 and (corrector or not isinstance(self.integrator, Symplectic))
+        self.PAIR_LOOPS[s.backend](self, s.boundary == "mdbc" and (s.mdbc_corrector or not corrector), gradient)
         self.evaluations += 1
 
-    def _pair_loops_cpu(self, mdbc: bool) -> None:
-        """The CPU backend's launches (numba, prange over targets): the neighbour view's
+    def _pair_loops_cpu(self, mdbc: bool, gradient: bool) -> None:
+        """The CPU backend's launches (numba, prange over the slots): the neighbour view's
         kinematics, densities and pressures, the mDBC boundary densities (if ``mdbc``), the
-        interactions into ace, drho, viscmax and nfluid; then the group forces and gravity."""
+        interactions into ace, drho, viscmax and nfluid (and, if ``gradient``, the
+        concentration gradient into shift_grad, shift_divr); then the group forces and
+        gravity."""
         p, nl, cst = self.particles, self.neighbours, self.cst
+        if gradient and self.shift_divr.shape[0] != p.n - p.nb:
+            self.shift_grad, self.shift_divr = np.zeros((3, p.n - p.nb)), np.zeros(p.n - p.nb)
         nl.refresh(p)
         refresh_density(nl, p.rho, cst)
         if mdbc:
@@ -240,11 +248,11 @@ class Simulation:
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
                  nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, self.ace,
-                 self.drho, self.viscmax, self.nfluid)
+                 self.drho, self.viscmax, self.nfluid, gradient, self.shift_grad, self.shift_divr)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
 
-    def _pair_loops_cuda(self, mdbc: bool) -> None:
+    def _pair_loops_cuda(self, mdbc: bool, gradient: bool) -> None:
         """The CUDA backend's launches (:mod:`gpu.launch`): the same loops on the device, one
         thread per target gathering over a cell sort of the neighbour view made there, and
         the group sums; the state stays on the device."""

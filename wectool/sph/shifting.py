@@ -35,7 +35,8 @@ The concentration gradient is taken from the neighbour view of the step's last f
 evaluation (the symplectic corrector's, at the predicted state), as DualSPHysics does; the
 pair lists bound it (a pair is only counted within 2h, see :mod:`pairlist`), and the
 displacement since the last build is checked at the next neighbour update as any other.
-A pair's part of the sums is :func:`pairs.concentration_terms`.
+A pair's part of the sums is :func:`pairs.concentration_terms`; the interaction pass
+(:func:`physics.interact`) sums them with its own.
 """
 
 from __future__ import annotations
@@ -48,8 +49,6 @@ from numba import njit, prange
 
 from wectool.sph.generator import lattice
 from wectool.sph.kernels import gradient_constant, wendland_f
-from wectool.sph.pairlist import sum_slots
-from wectool.sph.pairs import AXI, FK, MASS, H, concentration_terms, support
 
 INTERIOR_GRADIENT = 0.005  # |grad C|*dp below this on the lattice: a row whose kernel the surface no longer cuts
 
@@ -77,57 +76,6 @@ def free_surface_div(dim: int, h_over_dp: float) -> float:
 
 
 @njit(cache=True, parallel=True)
-def concentration_gradient(nb, n, npos, nrho, nw, off, idx, cst, bounds, grad, divr):
-    """grad[:, a - nb] = grad C_a [1/m] and divr[a - nb] = div r_a of the fluid particles
-    (the view's first n entries are the real particles), pair-symmetric over the
-    interaction lists as in :func:`physics.interact` (fluid b > a both ways, boundary
-    entries and fluid halos one-sided); ``bounds``: the runs of targets of the per-slot
-    sums (:func:`pairlist.target_slots`)."""
-    m, fk = cst[MASS], cst[FK]
-    axi = cst[AXI] != 0.0
-    h2x4, invh = support(cst[H])
-    nf = n - nb
-    slots = bounds.shape[0] - 1
-    acc = np.zeros((slots, nf, 4))
-    for slot in prange(slots):  # fixed runs of targets (pairlist.target_slots)
-        mine = acc[slot]
-        for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
-            xi, yi, zi = npos[0, i], npos[1, i], npos[2, i]
-            vi = m * nw[i] / nrho[i] if axi else m / nrho[i]
-            gx = gy = gz = dv = 0.0
-            for e in range(off[i - nb], off[i - nb + 1]):
-                jj = idx[e]
-                j = np.uint64(jj)
-                dx, dy, dz = xi - npos[0, j], yi - npos[1, j], zi - npos[2, j]
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 >= h2x4 or r2 < 1e-18:
-                    continue
-                f = wendland_f(math.sqrt(r2) * invh, fk)
-                vj = m * nw[j] / nrho[j] if axi else m / nrho[j]
-                tx, ty, tz, td = concentration_terms(vj, f, dx, dy, dz, r2)
-                gx += tx
-                gy += ty
-                gz += tz
-                dv -= td
-                if nb <= jj < n:  # a real fluid partner: its own sums (halos see a's image)
-                    k = jj - nb
-                    tx, ty, tz, td = concentration_terms(vi, f, dx, dy, dz, r2)
-                    mine[k, 0] -= tx
-                    mine[k, 1] -= ty
-                    mine[k, 2] -= tz
-                    mine[k, 3] -= td
-            mine[i - nb, 0] += gx
-            mine[i - nb, 1] += gy
-            mine[i - nb, 2] += gz
-            mine[i - nb, 3] += dv
-    total = sum_slots(acc)
-    for k in prange(nf):
-        for c in range(3):
-            grad[c, k] = total[k, c]
-        divr[k] = total[k, 3]
-
-
-@njit(cache=True, parallel=True)
 def apply_shift(pos, vel, nb, grad, divr, coef, threshold):
     """pos_a -= coef*|v_a|*grad C_a for the fluid particles with div r_a >= threshold
     (coef = A*h*dt [m*s]); returns the largest shift [m]."""
@@ -149,12 +97,9 @@ def apply_shift(pos, vel, nb, grad, divr, coef, threshold):
 
 
 def shift_particles(sim, dt: float) -> float:
-    """Shift the fluid particles of ``sim`` after a step of ``dt`` [s] (see the module);
-    returns the largest shift [m]."""
-    p, nl, s = sim.particles, sim.neighbours, sim.settings
-    nf = p.n - p.nb
-    grad, divr = np.zeros((3, nf)), np.zeros(nf)
-    concentration_gradient(p.nb, p.n, nl.pos, nl.rho, nl.w, *nl.pairs, sim.cst,
-                           nl.slots, grad, divr)
-    return apply_shift(p.pos, p.vel, p.nb, grad, divr, s.shifting * s.h * dt,
+    """Shift the fluid particles of ``sim`` after a step of ``dt`` [s] by the concentration
+    gradient of its last force evaluation (``sim.shift_grad``, ``sim.shift_divr``, see the
+    module); returns the largest shift [m]."""
+    p, s = sim.particles, sim.settings
+    return apply_shift(p.pos, p.vel, p.nb, sim.shift_grad, sim.shift_divr, s.shifting * s.h * dt,
                        free_surface_div(s.dim, round(s.h / s.dp, 6)))
