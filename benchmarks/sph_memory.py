@@ -25,9 +25,10 @@ import numba
 numba.set_num_threads(1)
 from wectool import wavebot
 from wectool.sph.settings import Settings
-from wectool.tanks.geometry import radiation_tank
+from wectool.tanks.general import general_tank
+from wectool.tanks.presets import radiation_spec
 settings = Settings(dim=3, dp=float(sys.argv[1]), coefsound=3.0, h_water=1.5)
-sim = radiation_tank(wavebot(), settings).simulation()
+sim = general_tank(radiation_spec(wavebot(), settings), settings).simulation()
 for _ in range(3):
     sim.step()
 print(json.dumps({"n": sim.particles.n, "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))

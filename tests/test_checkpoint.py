@@ -47,7 +47,7 @@ threads = 1
 checkpoint_every = {every}
 """
 COLUMNS = ("time", "body/body/heave", "body/body/velocity", "body/body/fluid_force",
-           "body/body/pto_force", "body/body/signal_force", "force/floor")
+           "body/body/pto_force", "body/body/signal_force", "force/tank")
 
 
 def _flume_sim(threads=None):

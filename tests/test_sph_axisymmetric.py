@@ -19,8 +19,8 @@ from wectool.scene import scene_from_dict
 from wectool.sph.axisymmetric import ring_masses
 from wectool.sph.bodies import RigidBody, hull_shape
 from wectool.sph.settings import Settings
-from wectool.tanks.geometry import calm_tank
 from wectool.tanks.options import options
+from wectool.tanks.presets import calm_tank
 from wectool.tanks.run import read_series
 from wectool.validation import cases, rz_stiffness
 
@@ -372,11 +372,12 @@ def _case130_series(settings, duration, radii=(1.5, 2.0)):
     before the trim, and its weight) [N]."""
     from wectool.scene import load_scene
     from wectool.sph.output import Probe, sample
-    from wectool.tanks.geometry import radiation_tank
+    from wectool.tanks.general import general_tank
+    from wectool.tanks.presets import radiation_spec
 
     scene = load_scene(CASE130)
-    tank = radiation_tank(scene.device, settings, forces=(scene.force,), plan=14.4, side_damping=2.4,
-                          bottom_damping=0.0)
+    tank = general_tank(radiation_spec(scene.device, settings, force=scene.force, plan=14.4, side_damping=2.4,
+                                       bottom_damping=0.0), settings)
     sim = tank.simulation()
     sim.settle(1.0)
     body, rows = tank.bodies[0], []

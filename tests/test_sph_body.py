@@ -18,7 +18,8 @@ from wectool.domain.control import PIController
 from wectool.domain.signals import MonochromaticForce
 from wectool.sph import Box, Case, Settings, Simulation, fluid_fill, layers_for, solid_layers, tank_walls
 from wectool.sph.bodies import RigidBody, hull_layers, hull_shape, rotation, rotation_vector
-from wectool.tanks.geometry import calm_tank, compressed_height, uncompressed_height
+from wectool.tanks.fill import compressed_height, uncompressed_height
+from wectool.tanks.presets import calm_tank
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -201,14 +202,15 @@ def test_wavebot_stays_at_design_draft():
     mass) in the quarter-domain radiation tank at the quick preset keeps its mean heave over
     5 s within dp/2 of the design position. The particle hull is not ballasted here: at dp
     0.1 m it carries ~5 % more than the weight, which lifts the float by ~0.2 dp."""
-    from wectool.tanks.geometry import radiation_tank
+    from wectool.tanks.general import general_tank
     from wectool.tanks.options import PRESETS
+    from wectool.tanks.presets import radiation_spec
 
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     quick = PRESETS["quick"]
     dp = quick["dp"]
-    tk = radiation_tank(wectool.wavebot(), Settings(dim=3, dp=dp, coefsound=quick["coefsound"], coefh=quick["coefh"],
-                                                     h_water=1.5))
+    s = Settings(dim=3, dp=dp, coefsound=quick["coefsound"], coefh=quick["coefh"], h_water=1.5)
+    tk = general_tank(radiation_spec(wectool.wavebot(), s), s)
     sim, body = tk.simulation(), tk.bodies[0]
     z = [body.heave]
     while sim.t < 5.0:

@@ -190,7 +190,8 @@ def test_crest_bound_of_a_random_sea_and_its_wave_tank():
     without a wall several metres high; one regular component's bound is its amplitude."""
     from wectool.domain.device import wavebot
     from wectool.sph.settings import Settings
-    from wectool.tanks.geometry import wave_tank
+    from wectool.tanks.general import general_tank
+    from wectool.tanks.presets import wave_spec
 
     hs = 0.1
     wave = IrregularWave(hs, 1.6, 3.3, depth=2.0, seed=7)  # 600 s repeat period
@@ -202,7 +203,7 @@ def test_crest_bound_of_a_random_sea_and_its_wave_tank():
     assert 2.5 * hs / 4 < eta_max < pad.crest
     assert Piston.from_wave("piston", RegularWave(0.11, 1.58, depth=2.0)).crest == pytest.approx(0.055, rel=1e-12)
     settings = Settings(dim=3, dp=0.1, coefsound=6.0, coefh=1.0, h_water=2.0)
-    tank = wave_tank(wavebot(), wave, settings)
+    tank = general_tank(wave_spec(wavebot(), wave, settings), settings)
     top = float(tank.case.groups["piston"][0][:, 2].max())  # the paddle's (and the beach's) top
     assert eta_max < top < 10 * hs
 

@@ -158,11 +158,13 @@ def test_wave_tank_layout_follows_the_study():
     from wectool.sph import Settings
     from wectool.sph.damping import DampingZone
     from wectool.sph.wavemaker import Piston
-    from wectool.tanks.geometry import wave_tank
+    from wectool.tanks.general import general_tank
+    from wectool.tanks.presets import wave_spec
 
     scene = wectool.load_scene(EXAMPLES / "case149_closed_loop.toml")
     wave = scene.waves
-    tk = wave_tank(scene.device, wave, Settings(dim=3, dp=0.2, coefsound=3.0, h_water=2.0), forces=(scene.pto,))
+    s = Settings(dim=3, dp=0.2, coefsound=3.0, h_water=2.0)
+    tk = general_tank(wave_spec(scene.device, wave, s, pto=scene.pto), s)
     body = tk.bodies[0]
     assert body.center_of_gravity[0] == pytest.approx(wave.length, abs=0.1)
     assert body.dofs == ("heave",) and body.forces == (scene.pto,) and body.fraction == 0.5

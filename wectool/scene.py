@@ -225,8 +225,7 @@ def scene_from_dict(raw: dict, base: Path = Path("."), path: Path | None = None)
     device = None if test == "tank" and "device" not in raw else _device(Table("device", raw.get("device", {"preset": "wavebot"}),
                             ("preset", "freeboard", "profile", "mesh", "mass", "dofs", "center_of_gravity", "inertia", "name")), base)
     pto = _pto(Table("pto", raw["pto"], ("law", "k_pto", "b_pto", "max_force"))) if "pto" in raw else None
-    force = _force(Table("force", raw["force"], ("signal", "amplitude", "frequency", "phase", "f_min", "f_max", "period",
-                                                 "rms", "seed", "slope", "file", "ramp_time", "max_force")), base) if "force" in raw else None
+    force = force_signal(Table("force", raw["force"], FORCE_KEYS), base) if "force" in raw else None
     depth = _tank_depth(raw.get("sph")) if test == "tank" else _depth(Table("tank", raw.get("tank", {}), ("depth",)))
     waves = _waves(Table("waves", raw["waves"], ("type", "height", "period", "phase", "hs", "tp", "gamma", "seed", "spectrum")), depth) if "waves" in raw else None
     b = Table("bem", raw.get("bem", {}), ("f_min", "f_max", "n_freq", "panel_size", "lid", "file"))
@@ -310,7 +309,12 @@ def _pto(p: Table) -> PIController:
     return PIController(k_pto=p.required("k_pto", -1e9, 1e9), b_pto=p.required("b_pto", -1e9, 1e9), max_force=max_force)
 
 
-def _force(f: Table, base: Path):
+FORCE_KEYS = ("signal", "amplitude", "frequency", "phase", "f_min", "f_max", "period", "rms", "seed", "slope", "file",
+              "ramp_time", "max_force")
+
+
+def force_signal(f: Table, base: Path):
+    """A prescribed force signal from a table of FORCE_KEYS (the [force] keys above)."""
     signal = f.choice("signal", ("monochromatic", "multisine", "file"))
     common = {"max_force": f.num("max_force", None, 0.0, low_open=True)}
     ramp = f.num("ramp_time", 0.0, 0.0, 1e6)

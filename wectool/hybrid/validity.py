@@ -164,7 +164,7 @@ def scene_validity(scene, correction, amplitudes, frequencies, out, dp: float | 
 
     from wectool.cache import scene_hydro
     from wectool.domain import plots
-    from wectool.tanks.geometry import RADIATION_DEPTH
+    from wectool.tanks.presets import RADIATION_DEPTH
 
     depth = RADIATION_DEPTH if math.isinf(scene.depth) else scene.depth
     b = scene.bem

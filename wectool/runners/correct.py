@@ -80,8 +80,8 @@ def run_correction(scene, out=None, progress: bool = True):
     from wectool.cache import cached_sph, scene_hydro
     from wectool.fast.frequency import FrequencyModel
     from wectool.hybrid.correction import correction_from_runs
-    from wectool.tanks.geometry import RADIATION_DEPTH
     from wectool.tanks.options import options
+    from wectool.tanks.presets import RADIATION_DEPTH
     from wectool.tanks.run import read_series
 
     table = scene.raw.get("correction", {})

@@ -210,7 +210,7 @@ def tank_options(scene) -> SphOptions:
     spec = tank_spec(scene)
     if scene.waves is not None:
         check_wave_resolution(scene, dp)
-    return SphOptions(preset="tank", axisymmetric=False, dp=dp, trim=trim, dim=spec.dim, tank=spec,
+    return SphOptions(preset="tank", axisymmetric=spec.axisymmetric, dp=dp, trim=trim, dim=spec.dim, tank=spec,
                       duration=check_range("sph.duration", raw.get("duration", scene.run.duration), 0.0, 1e5,
                                            low_open=True),
                       **numerics(raw, {}, 0.0), **common(raw))

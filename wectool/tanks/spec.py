@@ -8,7 +8,13 @@ x along the tank, y across it (3D), z up from the still-water level z = 0. A poi
 
     [sph.tank]      dim = 2 | 3, length (x of the end wall), width (3D only), depth (still
                     water), wall_height [depth/2] (walls' top above still water),
-                    lattice = "cell" | "node" ["cell"] (particles at (i + 1/2) dp or i dp)
+                    lattice = "cell" | "node" ["cell"] (particles at (i + 1/2) dp or i dp),
+                    fill = "hydrostatic" | "compressed" ["hydrostatic"] (water on the
+                    lattice with hydrostatic density, or the pre-compressed lattice of
+                    wectool.tanks.fill: walls none, the x ends closed by the piston and
+                    the beach or mirrors), mirror [[]] (sides from x_lo, x_hi, y_lo, y_hi
+                    that are symmetry planes instead of walls), axisymmetric [false] (2D:
+                    x is the radius r of an r-z meridian, its axis the mirror x_lo)
     [sph.beach]     slope (dz/dx) and toe (x where it leaves the floor), or
                     points = [[x, z], ...] (a piecewise-linear bed, x increasing)
     [[sph.damping]] origin (a point on the zone's start plane), direction [[1, 0, 0]]
@@ -17,7 +23,8 @@ x along the tank, y across it (3D), z up from the still-water level z = 0. A poi
                     wectool.sph.damping.DampingZone
     [sph.wavemaker] type = "piston", position [0] (x of its face at rest; the tank's left
                     wall moves behind it by its stroke), ramp [2 peak periods] [s],
-                    absorb [false] (active absorption, AWAS); makes the scene's [waves]
+                    absorb [false] (active absorption, AWAS), reference [position] (x
+                    where the wave's phases are given); makes the scene's [waves]
     [[sph.body]]    name [body1, ...], shape = box (size: [x, z] or [x, y, z]) | cylinder
                     (radius, height; 3D) | revolved (profile [[r, z], ...]) | mesh (file,
                     relative to the scene; 3D) | device (the scene's [device] hull; 3D),
@@ -28,8 +35,12 @@ x along the tank, y across it (3D), z up from the still-water level z = 0. A poi
                     sway, heave, roll, pitch, yaw; 2D: surge, heave, pitch), offset [0]
                     (initial displacement), pto = {k, c[, max_force]} (F = -k z - c v) or
                     {law = "pi", k_pto, b_pto[, max_force]} (F = k_pto z + b_pto v),
-                    record [true] (its series in the output file); inside the tank,
-                    above the bed, apart from the other bodies (their boxes)
+                    force = {signal = ...} (a prescribed heave force, the keys of the
+                    scene's [force]), record [true] (its series in the output file);
+                    inside the tank, above the bed, apart from the other bodies (their
+                    boxes); a body on a mirror plane is symmetric about it (box,
+                    cylinder, revolved or a device of revolution, centred on it), half
+                    of it simulated, and moves only in the DOFs the mirror keeps
     [[sph.gauge]]   name [gauge1, ...], kind = elevation | pressure | velocity, position
                     in the water, not in a body (for an elevation gauge z is not
                     used and its vertical must miss the bodies)
@@ -49,6 +60,9 @@ SUBTABLES = ("tank", "beach", "damping", "wavemaker", "body", "gauge")
 SHAPES = ("box", "cylinder", "revolved", "mesh", "device")
 GAUGE_KINDS = ("elevation", "pressure", "velocity")
 GROUPS = ("tank", "piston", "beach")  # the builder's boundary groups; bodies take other names
+FILLS = ("hydrostatic", "compressed")
+SIDES = ("x_lo", "x_hi", "y_lo", "y_hi")  # (axis, side of the simulated part) below
+SIDE_PLANES = {"x_lo": (0, 1), "x_hi": (0, -1), "y_lo": (1, 1), "y_hi": (1, -1)}
 
 
 @dataclass(frozen=True)
@@ -77,6 +91,7 @@ class WavemakerSpec:
     position: float = 0.0
     ramp: float | None = None  # None: two peak periods
     absorb: bool = False
+    reference: float | None = None  # x [m] where the wave's phases are given (None: the face)
 
 
 @dataclass(frozen=True)
@@ -106,6 +121,7 @@ class BodySpec:
     dofs: tuple = ()
     offset: tuple = (0.0, 0.0, 0.0)
     pto: PtoSpec | None = None
+    force: object = None  # a prescribed heave force signal (wectool.domain.signals)
     record: bool = True
 
 
@@ -124,6 +140,9 @@ class TankSpec:
     width: float = 0.0
     wall_height: float | None = None
     lattice: str = "cell"
+    fill: str = "hydrostatic"
+    mirror: tuple = ()  # sides (SIDES) that are symmetry planes
+    axisymmetric: bool = False  # 2D r-z: x is the radius
     beach: BedSpec | None = None
     damping: tuple = ()
     wavemaker: WavemakerSpec | None = None
@@ -135,6 +154,10 @@ class TankSpec:
     def top(self) -> float:
         """z [m] of the walls' top."""
         return 0.5 * self.depth if self.wall_height is None else self.wall_height
+
+    def plane(self, side: str) -> float:
+        """Coordinate [m] of a side of the plan (x_lo: where the water starts)."""
+        return {"x_lo": water_start(self), "x_hi": self.length, "y_lo": 0.0, "y_hi": self.width}[side]
 
 
 def _point(table, key: str, dim: int, default=None) -> tuple | None:
@@ -168,7 +191,8 @@ def tank_spec(scene) -> TankSpec:
     from wectool.scene import Table
 
     sph = scene.sph
-    t = Table("sph.tank", sph.get("tank", {}), ("dim", "length", "width", "depth", "wall_height", "lattice"))
+    t = Table("sph.tank", sph.get("tank", {}), ("dim", "length", "width", "depth", "wall_height", "lattice", "fill",
+                                                "mirror", "axisymmetric"))
     dim = t.integer("dim", 2, 2, 3)
     depth = scene.depth
     length = t.required("length", 0.0, 1e4, low_open=True)
@@ -180,14 +204,19 @@ def tank_spec(scene) -> TankSpec:
         width = 0.0
     wall = t.num("wall_height", None, 0.0, 1e4, low_open=True)
     lattice = t.choice("lattice", ("cell", "node"), "cell")
+    mirror = t.data.get("mirror", [])
+    if not isinstance(mirror, list) or not all(m in SIDES for m in mirror) or len(set(mirror)) != len(mirror):
+        raise SceneError("sph.tank.mirror", f"{mirror!r}; expected distinct sides from {list(SIDES)}")
     spec = TankSpec(dim=dim, length=length, depth=depth, width=width, wall_height=wall, lattice=lattice,
-                    device=scene.device)
+                    fill=t.choice("fill", FILLS, "hydrostatic"), mirror=tuple(mirror),
+                    axisymmetric=t.flag("axisymmetric", False), device=scene.device)
     bed = _beach(Table("sph.beach", sph["beach"], ("slope", "toe", "points")), spec) if "beach" in sph else None
     damping = tuple(_damping(Table(f"sph.damping[{k}]", e, ("origin", "direction", "length", "rate", "factor")), dim)
                     for k, e in enumerate(_entries(sph, "damping")))
     maker = None
     if "wavemaker" in sph:
-        maker = _wavemaker(Table("sph.wavemaker", sph["wavemaker"], ("type", "position", "ramp", "absorb")),
+        maker = _wavemaker(Table("sph.wavemaker", sph["wavemaker"], ("type", "position", "ramp", "absorb",
+                                                                      "reference")),
                            scene, spec)
     elif scene.waves is not None:
         raise SceneError("waves", "a tank scene's waves are made by a wavemaker: add [sph.wavemaker]")
@@ -207,7 +236,9 @@ def tank_spec(scene) -> TankSpec:
     dup = sorted({n for n in gnames if gnames.count(n) > 1})
     if dup:
         raise SceneError("sph.gauge.name", f"{dup[0]!r} is used twice; the gauges need distinct names")
-    return replace(spec, bodies=tuple(bodies), gauges=tuple(gauges))
+    spec = replace(spec, bodies=tuple(bodies), gauges=tuple(gauges))
+    check_layout(spec)
+    return spec
 
 
 def _beach(b, spec: TankSpec) -> BedSpec:
@@ -261,11 +292,11 @@ def _wavemaker(w, scene, spec: TankSpec) -> WavemakerSpec:
         raise SceneError("sph.wavemaker.position", f"{position:g} m; the piston's face must lie in the first half "
                          f"of the tank (x < {0.5 * spec.length:g} m)")
     return WavemakerSpec(wave=scene.waves, position=position, ramp=w.num("ramp", None, 0.0, 1e4),
-                         absorb=w.flag("absorb", False))
+                         absorb=w.flag("absorb", False), reference=w.num("reference", None, -1e4, 1e4))
 
 
 BODY_KEYS = ("name", "shape", "size", "radius", "height", "profile", "file", "position", "density", "mass",
-             "center_of_gravity", "inertia", "dofs", "offset", "pto", "record")
+             "center_of_gravity", "inertia", "dofs", "offset", "pto", "force", "record")
 SHAPE_KEYS = {"box": ("size",), "cylinder": ("radius", "height"), "revolved": ("profile",), "mesh": ("file",),
               "device": ()}
 
@@ -279,8 +310,9 @@ def _body(b, k: int, spec: TankSpec, scene) -> BodySpec:
         for key in keys:
             if other != shape and b.has(key):
                 raise SceneError(f"{b.name}.{key}", f"does not go with shape = {shape!r} (it belongs to {other!r})")
-    if dim == 2 and shape in ("cylinder", "mesh", "device"):
-        raise SceneError(f"{b.name}.shape", f"{shape!r} is a 3D body; in a 2D tank use box or revolved (a section)")
+    if dim == 2 and shape in ("cylinder", "mesh", "device") and not (spec.axisymmetric and shape == "device"):
+        raise SceneError(f"{b.name}.shape", f"{shape!r} is a 3D body; in a 2D tank use box or revolved (a section)"
+                         + ("" if shape == "mesh" else ", or 'device' in an axisymmetric tank"))
     position = _point(b, "position", dim)
     if position is None:
         raise SceneError(f"{b.name}.position", "is required")
@@ -331,11 +363,14 @@ def _body(b, k: int, spec: TankSpec, scene) -> BodySpec:
     if bad or len(set(dofs)) != len(dofs):
         raise SceneError(f"{b.name}.dofs", f"{dofs!r}; distinct names from {list(allowed)}")
     pto = _pto(b, name) if b.has("pto") else None
-    if pto is not None and "heave" not in dofs:
-        raise SceneError(f"{b.name}.pto", "acts in heave: the body needs 'heave' in its dofs")
+    force = _force(b, scene) if b.has("force") else None
+    for key, v in (("pto", pto), ("force", force)):
+        if v is not None and "heave" not in dofs:
+            raise SceneError(f"{b.name}.{key}", "acts in heave: the body needs 'heave' in its dofs")
     body = BodySpec(name=name, shape=shape, position=position, density=density, mass=mass,
                     center_of_gravity=_point(b, "center_of_gravity", dim), inertia=inertia, dofs=tuple(dofs),
-                    offset=_point(b, "offset", dim, [0.0, 0.0, 0.0]), pto=pto, record=b.flag("record", True), **extra)
+                    offset=_point(b, "offset", dim, [0.0, 0.0, 0.0]), pto=pto, force=force,
+                    record=b.flag("record", True), **extra)
     _check_inside(b.name, body, spec)
     return body
 
@@ -352,6 +387,16 @@ def _pto(b, name: str) -> PtoSpec:
     p.choice("law", ("spring_damper", "pi"), "spring_damper")
     return PtoSpec("spring_damper", p.num("k", 0.0, -1e9, 1e9), p.num("c", 0.0, -1e9, 1e9),
                    p.num("max_force", None, 0.0, low_open=True))
+
+
+def _force(b, scene):
+    """A body's prescribed heave force: the keys of a scene's [force] table."""
+    from wectool.scene import FORCE_KEYS, Table, force_signal
+
+    raw = b.data["force"]
+    if not isinstance(raw, dict):
+        raise SceneError(f"{b.name}.force", f"{raw!r}; expected a table {{signal = ..., ...}}")
+    return force_signal(Table(f"{b.name}.force", raw, FORCE_KEYS), scene.base)
 
 
 def body_bounds(body: BodySpec, spec: TankSpec):
@@ -406,10 +451,11 @@ def water_start(spec: TankSpec) -> float:
 
 def _check_inside(field_name: str, body: BodySpec, spec: TankSpec) -> None:
     lo, hi = body_bounds(body, spec)
-    x0 = water_start(spec)
-    ok = lo[0] > x0 and hi[0] < spec.length and lo[2] > -spec.depth and hi[2] < spec.top
+    x0, cut = water_start(spec), mirror_cuts(body, spec)
+    ok = (lo[0] > x0 or "x_lo" in cut) and (hi[0] < spec.length or "x_hi" in cut) and lo[2] > -spec.depth \
+        and hi[2] < spec.top
     if spec.dim == 3:
-        ok &= lo[1] > 0.0 and hi[1] < spec.width
+        ok &= (lo[1] > 0.0 or "y_lo" in cut) and (hi[1] < spec.width or "y_hi" in cut)
     if ok and np.any(lo[2] <= bed_height(spec, np.linspace(lo[0], hi[0], 65))):
         ok = False
     if not ok:
@@ -418,6 +464,69 @@ def _check_inside(field_name: str, body: BodySpec, spec: TankSpec) -> None:
                          + (f", y {lo[1]:.3g}..{hi[1]:.3g}" if spec.dim == 3 else "")
                          + f", z {lo[2]:.3g}..{hi[2]:.3g} m: it must lie inside the tank ({x0:g} < x < {spec.length:g}"
                          f"{y}, above the bed and the floor z = -{spec.depth:g}, below the walls' top {spec.top:g} m)")
+
+
+def mirror_cuts(body: BodySpec, spec: TankSpec) -> tuple:
+    """The mirror sides whose plane passes through a body's box at its start."""
+    lo, hi = body_bounds(body, spec)
+    return tuple(side for side in spec.mirror
+                 if lo[SIDE_PLANES[side][0]] < spec.plane(side) < hi[SIDE_PLANES[side][0]])
+
+
+def body_fraction(body: BodySpec, spec: TankSpec) -> float:
+    """The share of a body that is simulated: 1/2 per mirror plane through it (1 in r-z,
+    where the axis is the body's own)."""
+    return 1.0 if spec.axisymmetric else 0.5 ** len(mirror_cuts(body, spec))
+
+
+TRANSLATIONS, ROTATIONS = ("surge", "sway", "heave"), ("roll", "pitch", "yaw")
+
+
+def check_layout(spec: TankSpec) -> None:
+    """The options that go together: fill, mirror, axisymmetric, and each body a mirror
+    plane cuts (symmetric about it, centred on it, moving only as the mirror allows:
+    along the plane and turning about its normal)."""
+    if spec.fill not in FILLS:
+        raise SceneError("sph.tank.fill", f"{spec.fill!r}; one of {', '.join(FILLS)}")
+    bad = [m for m in spec.mirror if m not in SIDES or (spec.dim == 2 and m.startswith("y"))]
+    if bad:
+        raise SceneError("sph.tank.mirror", f"{bad[0]!r}; sides from {list(SIDES[:2] if spec.dim == 2 else SIDES)}")
+    if spec.mirror and spec.lattice != "cell":
+        raise SceneError("sph.tank.mirror", "needs lattice = 'cell' (a node lattice puts particles on the plane, "
+                         "where their mirror images would double them)")
+    if spec.fill == "compressed" and spec.lattice != "cell":
+        raise SceneError("sph.tank.fill", "'compressed' lies on the cell lattice (lattice = 'cell')")
+    if spec.wavemaker is not None and "x_lo" in spec.mirror:
+        raise SceneError("sph.tank.mirror", "x_lo is the piston's side; it cannot also be a mirror")
+    if spec.axisymmetric:
+        if spec.dim != 2 or "x_lo" not in spec.mirror:
+            raise SceneError("sph.tank.axisymmetric", "an r-z tank is 2D (dim = 2) with its axis r = 0 a mirror "
+                             "(mirror = ['x_lo', ...])")
+        if spec.wavemaker is not None:
+            raise SceneError("sph.tank.axisymmetric", "waves from a piston are not axisymmetric: no [sph.wavemaker]")
+    for k, body in enumerate(spec.bodies):
+        name = f"sph.body[{k}]"
+        if spec.axisymmetric:
+            if abs(body.position[0]) > 1e-9 or any(abs(c) > 1e-9 for c in body.offset[:2]):
+                raise SceneError(f"{name}.position", "an r-z body stands on the axis (x = 0, no sideways offset)")
+            if set(body.dofs) - {"heave"}:
+                raise SceneError(f"{name}.dofs", f"{list(body.dofs)}: an r-z body moves in heave only")
+        for side in mirror_cuts(body, spec):
+            axis = SIDE_PLANES[side][0]
+            if abs(body.position[axis] + body.offset[axis] - spec.plane(side)) > 1e-9:
+                raise SceneError(f"{name}.position", f"the mirror {side} cuts the body off its centre: put its "
+                                 f"centre on the plane ({'xy'[axis]} = {spec.plane(side):g} m) or clear of it")
+            from wectool.domain.hull import AxisymmetricHull
+
+            symmetric = body.shape in ("box", "cylinder", "revolved") or (
+                body.shape == "device" and isinstance(spec.device.hull, AxisymmetricHull))
+            if not symmetric:
+                raise SceneError(f"{name}.shape", f"the mirror {side} cuts a {body.shape} body, which need not be "
+                                 "symmetric about it; a cut body is a box, cylinder, revolved or a device of revolution")
+            moves = [d for d in body.dofs if d == TRANSLATIONS[axis] or (d in ROTATIONS and d != ROTATIONS[axis])]
+            if moves:
+                raise SceneError(f"{name}.dofs", f"{moves}: the mirror {side} keeps only motion along the plane and "
+                                 f"rotation about its normal ({ROTATIONS[axis]})")
 
 
 def _check_apart(bodies, spec: TankSpec) -> None:

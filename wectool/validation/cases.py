@@ -358,7 +358,7 @@ def heaved_wavebot(settings, z, dz_dt, radius: float, depth: float = 1.5, **damp
     """The WaveBot in a calm r-z tank of ``radius`` and ``depth`` [m] (``damping``: calm_tank's
     side_damping and bottom_damping [m]), its heave prescribed: z(t) [m], dz/dt(t) [m/s]."""
     from wectool.sph.bodies import RigidBody, hull_shape
-    from wectool.tanks.geometry import calm_tank
+    from wectool.tanks.presets import calm_tank
 
     dev = wavebot()
     body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(

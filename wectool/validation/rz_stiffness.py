@@ -96,7 +96,7 @@ def _force_series(dev, settings, offsets, ramp, hold, radius, depth):
     """(t, heave force) after 1 s of settling, the float moved through ``offsets`` [m]; the
     Simulation at the end and the load at rest."""
     from wectool.sph.bodies import RigidBody, hull_shape
-    from wectool.tanks.geometry import calm_tank
+    from wectool.tanks.presets import calm_tank
 
     z, v = _profile(offsets, ramp, hold)
     body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
