@@ -27,7 +27,7 @@ x along the tank, y across it (3D), z up from the still-water level z = 0. A poi
                     where the wave's phases are given); makes the scene's [waves]
     [[sph.body]]    name [body1, ...], shape = box (size: [x, z] or [x, y, z]) | cylinder
                     (radius, height; 3D) | revolved (profile [[r, z], ...]) | mesh (file,
-                    relative to the scene; 3D) | device (the scene's [device] hull; 3D),
+                    relative to the scene; 3D) | device (the scene's [device] hull; 3D or r-z),
                     position (box, cylinder: its centre; revolved, mesh, device: its body
                     frame), density [kg/m^3] (mass, CoG and inertia from its lattice cells)
                     or mass [kg] (per metre of width in 2D) with optional center_of_gravity
@@ -61,8 +61,8 @@ SHAPES = ("box", "cylinder", "revolved", "mesh", "device")
 GAUGE_KINDS = ("elevation", "pressure", "velocity")
 GROUPS = ("tank", "piston", "beach")  # the builder's boundary groups; bodies take other names
 FILLS = ("hydrostatic", "compressed")
-SIDES = ("x_lo", "x_hi", "y_lo", "y_hi")  # (axis, side of the simulated part) below
-SIDE_PLANES = {"x_lo": (0, 1), "x_hi": (0, -1), "y_lo": (1, 1), "y_hi": (1, -1)}
+SIDES = ("x_lo", "x_hi", "y_lo", "y_hi")  # the sides of the plan a mirror may replace
+SIDE_PLANES = {"x_lo": (0, 1), "x_hi": (0, -1), "y_lo": (1, 1), "y_hi": (1, -1)}  # (axis, simulated side)
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """A built SPH tank: the case, settings, cut planes, hooks, gauges and bodies a Simulation
-needs (:mod:`wectool.tanks.geometry` builds the WaveBot tanks, :mod:`wectool.tanks.general`
-a scene file's own), with a one-line description and its particle counts."""
+needs (:mod:`wectool.tanks.general` builds it from a spec: a scene file's own or a WaveBot
+preset, :mod:`wectool.tanks.presets`), with a one-line description and its particle counts."""
 
 from __future__ import annotations
 
