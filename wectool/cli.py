@@ -59,15 +59,18 @@ def tank_rows(scene) -> list:
 
     t = options(scene).tank
     plan = f"{t.length:g} m" + (f" x {t.width:g} m" if t.dim == 3 else "")
-    rows = [("tank", (f"{t.dim}D, {plan}, depth {t.depth:g} m, walls {t.top:g} m above still water, "
-                      f"{t.lattice}-centred lattice"))]
+    kind = "r-z (axisymmetric)" if t.axisymmetric else f"{t.dim}D"
+    rows = [("tank", (f"{kind}, {plan}, depth {t.depth:g} m, walls {t.top:g} m above still water, "
+                      f"{t.lattice}-centred lattice, {t.fill} fill"
+                      + (f", mirrors {', '.join(t.mirror)}" if t.mirror else "")))]
     if t.beach is not None:
         rows.append(("beach", f"slope {t.beach.slope:g} from x = {t.beach.toe:g} m" if t.beach.points is None else
                      f"bed through {len(t.beach.points)} points"))
     if t.wavemaker is not None:
         rows.append(("wavemaker", f"piston at x = {t.wavemaker.position:g} m"
                      + (", absorbing" if t.wavemaker.absorb else "")))
-    rows += [("body", f"{b.name}: {b.shape} at {list(b.position)}, dofs {list(b.dofs) or 'fixed'}") for b in t.bodies]
+    rows += [("body", f"{b.name}: {b.shape} at {list(b.position)}, dofs {list(b.dofs) or 'fixed'}"
+              + ("" if b.force is None else f", force {type(b.force).__name__}")) for b in t.bodies]
     rows += [("gauge", f"{g.name}: {g.kind} at {list(g.position)}") for g in t.gauges]
     rows += [("damping", f"from {list(z.origin)} along {list(z.direction)}, {z.length:g} m") for z in t.damping]
     return rows
