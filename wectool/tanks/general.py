@@ -118,7 +118,7 @@ def _simulated(points, planes) -> np.ndarray:
 
 
 def general_tank(spec: TankSpec, settings: Settings, extra_bodies=()) -> Tank:
-    """The :class:`~wectool.tanks.geometry.Tank` of a spec (see the module doc).
+    """The :class:`~wectool.tanks.tank.Tank` of a spec (see the module doc).
     ``extra_bodies``: (shape, RigidBody) pairs a caller builds itself (a prescribed motion,
     say), placed after the spec's bodies, their group the RigidBody's."""
     s, dim, dp = settings, spec.dim, settings.dp
