@@ -1,4 +1,5 @@
-"""Where an SPH step goes: the time of each phase of a scene's step, one numba thread.
+"""Where an SPH step goes: the time of each phase of a scene's step, on one numba thread
+(``--threads``: more).
 
 The scene's tank is built as `wectool run` builds it (wectool.tanks.options.options, build_tank,
 Tank.simulation; no settling), stepped 3 times (numba compilation, caches), then
@@ -58,10 +59,11 @@ def main(argv=None):
     ap.add_argument("scene", nargs="?", default="examples/case004_fixed.toml")
     ap.add_argument("--steps", type=int, default=None, help="timed steps (default 150, --quick 20)")
     ap.add_argument("--quick", action="store_true", help="20 timed steps")
+    ap.add_argument("--threads", type=int, default=1, help="numba threads (default 1)")
     ap.add_argument("--dp", type=float, default=None, help="particle spacing [m] (default: the scene's)")
     args = ap.parse_args(argv)
     steps = args.steps or (20 if args.quick else 150)
-    numba.set_num_threads(1)
+    numba.set_num_threads(args.threads)
 
     from wectool.scene import load_scene
     from wectool.sph import bodies, damping, integrators, neighbours, particles, runner, wavemaker
@@ -69,7 +71,7 @@ def main(argv=None):
     from wectool.tanks.options import options
 
     scene = load_scene(args.scene)
-    scene.sph["threads"] = 1
+    scene.sph["threads"] = args.threads
     if args.dp is not None:
         scene.sph["dp"] = args.dp
     sim = build_tank(scene, options(scene)).simulation()
