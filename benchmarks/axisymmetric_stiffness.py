@@ -8,7 +8,7 @@ load at rest against the exact buoyancy rho*g*V(0). Hulls: cylinder (draft 0.3 m
 WaveBot, a 45-degree cone and a sphere, all of waterline radius 0.88 m; tank radius 3.6 m,
 1.5 m deep, the presets' h/dp 2.12 and shifting.
 
-    python benchmarks/axisymmetric_stiffness.py --quick     # dp 0.08 m, offset -dp/2
+    python benchmarks/axisymmetric_stiffness.py --quick     # cylinder and WaveBot, dp 0.08 m, offset -dp/2
     python benchmarks/axisymmetric_stiffness.py             # dp 0.08, 0.0489, 0.03 m, offsets -dp/4, -dp/2, +dp/2
     python benchmarks/axisymmetric_stiffness.py --hull wavebot --dp 0.0489 --tank-radius 7.2 --no-shifting
 
@@ -25,11 +25,13 @@ import time
 
 from wectool.validation.rz_stiffness import HULLS, measure
 
+QUICK_HULLS = ("cylinder", "wavebot")  # the hulls whose stiffness the tests hold to 1 %
+
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="dp 0.08 m, offset -dp/2, 1.5 s moves, 2 s holds")
-    ap.add_argument("--hull", choices=HULLS, action="append", help="hull (repeatable; default: all four)")
+    ap.add_argument("--quick", action="store_true", help="cylinder and WaveBot, dp 0.08 m, offset -dp/2, 1.5 s moves, 2 s holds")
+    ap.add_argument("--hull", choices=HULLS, action="append", help="hull (repeatable; default: all four, --quick: cylinder and WaveBot)")
     ap.add_argument("--dp", type=float, action="append", help="particle spacing [m] (repeatable)")
     ap.add_argument("--offsets", type=float, nargs="+", help="heave offsets in units of dp")
     ap.add_argument("--ramp", type=float, help="duration of each move [s] (default 2)")
@@ -43,7 +45,7 @@ def main(argv=None) -> None:
     ramp = a.ramp or (1.5 if a.quick else 2.0)
     hold = a.hold or (2.0 if a.quick else 4.0)
     for dp in dps:
-        for hull in a.hull or HULLS:
+        for hull in a.hull or (QUICK_HULLS if a.quick else HULLS):
             t0 = time.perf_counter()
             r = measure(hull, dp, offsets, ramp, hold, a.tank_radius, a.depth, not a.no_shifting)
             tag = f"{hull}_{r.dp * 1e3:.1f}mm"
