@@ -81,6 +81,16 @@ def _cell(x, lo, inv, nc):
     return min(max(int(math.floor((x - lo) * inv)), 0), nc - 1)
 
 
+@cuda.jit(device=True)
+def cell_window(x, y, z, lo, inv, ncx, ncy, ncz):
+    """(x0, x1, y0, y1, z0, z1): the cells, inclusive, of the 3x3x3 block around the cell
+    of (x, y, z), clipped to the grid; a kernel walks rows cz in z0..z1, cy in y0..y1 and,
+    on each, the sorted entries of cells x0..x1 (cells of size >= 2h hold every partner)."""
+    ix, iy, iz = _cell(x, lo[0], inv, ncx), _cell(y, lo[1], inv, ncy), _cell(z, lo[2], inv, ncz)
+    return max(ix - 1, 0), min(ix + 1, ncx - 1), max(iy - 1, 0), min(iy + 1, ncy - 1), \
+        max(iz - 1, 0), min(iz + 1, ncz - 1)
+
+
 # -- the neighbour view and its cell sort ---------------------------------------------------
 
 @cuda.jit
@@ -197,10 +207,9 @@ def mdbc(nb, pos, ghost, active, spos, srho, ssrc, start, lo, inv, ncx, ncy, ncz
     rhs = cuda.local.array(4, float64)
     xg, yg, zg = pos[0, b] + ghost[0, b], pos[1, b] + ghost[1, b], pos[2, b] + ghost[2, b]
     clear_ghost_sums(a, rhs)
-    ix, iy, iz = _cell(xg, lo[0], inv, ncx), _cell(yg, lo[1], inv, ncy), _cell(zg, lo[2], inv, ncz)
-    x0, x1 = max(ix - 1, 0), min(ix + 1, ncx - 1)
-    for cz in range(max(iz - 1, 0), min(iz + 1, ncz - 1) + 1):
-        for cy in range(max(iy - 1, 0), min(iy + 1, ncy - 1) + 1):
+    x0, x1, y0, y1, z0, z1 = cell_window(xg, yg, zg, lo, inv, ncx, ncy, ncz)
+    for cz in range(z0, z1 + 1):
+        for cy in range(y0, y1 + 1):
             row = ncx * (cy + ncy * cz)
             for e in range(start[row + x0], start[row + x1 + 1]):
                 if ssrc[e] < nb:
@@ -242,10 +251,9 @@ def interact(m, n, nb, order, spos, svel, srho, sp, ssrc, start, lo, inv, ncx, n
     ki = fourtakas_k(rho0, invri)
     ax = ay = az = dr = vmax = 0.0
     cnt = int32(0)
-    ix, iy, iz = _cell(xi, lo[0], inv, ncx), _cell(yi, lo[1], inv, ncy), _cell(zi, lo[2], inv, ncz)
-    x0, x1 = max(ix - 1, 0), min(ix + 1, ncx - 1)
-    for cz in range(max(iz - 1, 0), min(iz + 1, ncz - 1) + 1):
-        for cy in range(max(iy - 1, 0), min(iy + 1, ncy - 1) + 1):
+    x0, x1, y0, y1, z0, z1 = cell_window(xi, yi, zi, lo, inv, ncx, ncy, ncz)
+    for cz in range(z0, z1 + 1):
+        for cy in range(y0, y1 + 1):
             row = ncx * (cy + ncy * cz)
             for e in range(start[row + x0], start[row + x1 + 1]):
                 fluid_j = ssrc[e] >= nb

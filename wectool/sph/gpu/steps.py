@@ -34,7 +34,7 @@ from wectool.sph import integrators as _integrators
 from wectool.sph import pairlist as _pairlist
 from wectool.sph import stability as _stability
 from wectool.sph.gpu import simulator
-from wectool.sph.gpu.device import _cell, device_functions, wendland
+from wectool.sph.gpu.device import cell_window, device_functions, wendland
 from wectool.sph.pairs import AD, MASS, H
 
 # threads of a reduction (grid-stride, then one atomic per thread; one block in the simulator,
@@ -252,10 +252,9 @@ def kernel_sums(npts, pts, nb, spos, svel, srho, sp, ssrc, start, lo, inv, ncx, 
     h, m, ad = cst[H], cst[MASS], cst[AD]
     x, y, z = pts[0, k], pts[1, k], pts[2, k]
     s0 = s1 = s2 = s3 = s4 = 0.0
-    ix, iy, iz = _cell(x, lo[0], inv, ncx), _cell(y, lo[1], inv, ncy), _cell(z, lo[2], inv, ncz)
-    x0, x1 = max(ix - 1, 0), min(ix + 1, ncx - 1)
-    for cz in range(max(iz - 1, 0), min(iz + 1, ncz - 1) + 1):
-        for cy in range(max(iy - 1, 0), min(iy + 1, ncy - 1) + 1):
+    x0, x1, y0, y1, z0, z1 = cell_window(x, y, z, lo, inv, ncx, ncy, ncz)
+    for cz in range(z0, z1 + 1):
+        for cy in range(y0, y1 + 1):
             row = ncx * (cy + ncy * cz)
             for e in range(start[row + x0], start[row + x1 + 1]):
                 if ssrc[e] < nb:
