@@ -125,7 +125,7 @@ _AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 @njit(cache=True, parallel=True)
 def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, fluid_halos, off,
-             idx, cst, bounds, ace, drho, viscmax, nfluid, gradient, grad, divr):
+             idx, cst, bounds, acc, conc, ace, drho, viscmax, nfluid, gradient, grad, divr):
     """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity, and
     with ``gradient`` the particle concentration's gradient for the shifting.
 
@@ -140,6 +140,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     the reactions of the fluid-boundary pairs. Reactions go to per-slot accumulators, one per
     run of targets bounds[s] <= a - nb < bounds[s + 1] (:func:`pairlist.target_slots`),
     summed in slot order at the end: race-free, and the same sums on any number of threads.
+    The accumulators are the caller's scratch: acc (slots, n, 8) and, with ``gradient``,
+    conc (slots, n - nb, 4), cleared here.
 
     Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): particle k weighs m*nw[k], its
     mass per unit meridian area, in the sums of its partners, and continuity takes the
@@ -165,10 +167,11 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     n = pos.shape[1]
     axi, rmin = cst[AXI] != 0.0, cst[RMIN]
     slots = bounds.shape[0] - 1
-    acc = np.zeros((slots, n, 8))
-    conc = np.zeros((slots, n - nb if gradient else 0, 4))  # grad C, div r (shifting)
     for slot in prange(slots):  # fixed runs of targets: the sums do not depend on the threads
         mine, mine_c = acc[slot], conc[slot]
+        mine[:] = 0.0  # (each slot clears its own accumulators, in its own thread)
+        if gradient:
+            mine_c[:] = 0.0
         for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
             xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
             ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]

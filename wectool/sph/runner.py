@@ -88,6 +88,7 @@ class Simulation:
         self.ace, self.drho = np.zeros((3, n)), np.zeros(n)
         self.viscmax, self.nfluid = np.zeros(n), np.ones(n, np.int64)
         self.shift_grad, self.shift_divr = np.zeros((3, 0)), np.zeros(0)  # see shifting
+        self._slot_sums, self._slot_gradients = np.empty((0, 0, 8)), np.empty((0, 0, 4))  # see physics.interact
         m = n if s.axisymmetric else 0
         self.ring_rate, self.ring_momentum = np.zeros(m), np.zeros((3, m))  # see ringexchange
         self.gravity = np.array([0.0, 0.0, -s.gravity])
@@ -240,6 +241,12 @@ class Simulation:
         p, nl, cst = self.particles, self.neighbours, self.cst
         if gradient and self.shift_divr.shape[0] != p.n - p.nb:
             self.shift_grad, self.shift_divr = np.zeros((3, p.n - p.nb)), np.zeros(p.n - p.nb)
+        slots = nl.slots.shape[0] - 1
+        if self._slot_sums.shape[:2] != (slots, p.n):  # the interactions' per-slot scratch
+            self._slot_sums = np.empty((slots, p.n, 8))
+        rows = p.n - p.nb if gradient else 0
+        if self._slot_gradients.shape[0] != slots or (gradient and self._slot_gradients.shape[1] != rows):
+            self._slot_gradients = np.empty((slots, rows, 4))
         nl.refresh(p)
         refresh_density(nl, p.rho, cst)
         if mdbc:
@@ -247,7 +254,7 @@ class Simulation:
                          *nl.ghost_pairs, cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
-                 nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, self.ace,
+                 nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, self._slot_sums, self._slot_gradients, self.ace,
                  self.drho, self.viscmax, self.nfluid, gradient, self.shift_grad, self.shift_divr)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
@@ -456,6 +463,7 @@ class Simulation:
 
     # -- checkpoints (wectool.sph.checkpoint) --------------------------------------------
 
+    SCRATCH = ("_slot_sums", "_slot_gradients")  # cleared by each evaluation: not checkpointed
     VIEW_STRUCTURE = ("src", "flip", "shift", "start", "slots")  # rebuilt identically from the state
 
     def state(self) -> dict:
@@ -466,7 +474,7 @@ class Simulation:
 
         p, nl = self.particles, self.neighbours
         return {"particles": {f.name: getattr(p, f.name) for f in fields(p)},
-                "arrays": {k: v for k, v in vars(self).items() if isinstance(v, np.ndarray)},
+                "arrays": {k: v for k, v in vars(self).items() if isinstance(v, np.ndarray) and k not in self.SCRATCH},
                 "view": {f.name: getattr(nl, f.name) for f in fields(nl) if f.name not in
                          self.VIEW_STRUCTURE and isinstance(getattr(nl, f.name), np.ndarray)},
                 "scalars": {k: getattr(self, k) for k in ("t", "dt", "dt_first", "steps",
