@@ -92,6 +92,23 @@ def constants(s: Settings, c0: float) -> np.ndarray:
     return c
 
 
+@njit(cache=True)
+def group_sums(group, ace, nb, groups, weights):
+    """(3, groups) sums of ace over the boundary particles 0..nb-1 by their group id, each
+    weighed by weights[i] (an empty ``weights``: by 1), added in particle order."""
+    out = np.zeros((3, groups))
+    weighed = weights.shape[0] > 0
+    for i in range(nb):
+        g = group[i]
+        if weighed:
+            for d in range(3):
+                out[d, g] += weights[i] * ace[d, i]
+        else:
+            for d in range(3):
+                out[d, g] += ace[d, i]
+    return out
+
+
 def pressure(rho, s: Settings, c0: float):
     """Tait pressure [Pa] of an array of densities (numpy, for output)."""
     return c0 * c0 * s.rho0 / 7.0 * ((np.asarray(rho) / s.rho0) ** 7 - 1.0)

@@ -78,8 +78,8 @@ class Governor:
     per step when ``adaptive`` (see the module); ``clock`` [s] is time.perf_counter."""
 
     WINDOW = 0.1  # wall time of a measurement window [s]
-    MIN_STEPS = 3  # steps of a window, at least
-    FIRST_PROBE, LAST_PROBE = 1, 32  # windows between trials of another count
+    MIN_STEPS = 2  # steps of a window, at least
+    FIRST_PROBE, LAST_PROBE = 4, 64  # windows between trials of another count
     MARGIN = 0.05  # a trial count must be this much faster (fraction of the step time)
 
     def __init__(self, slots: int, adaptive: bool = True, clock=time.perf_counter):
