@@ -13,11 +13,12 @@ after each loaded run; ``--pin`` pins it to the first CPU of this process). A ru
 over ``--steps`` steps after 3 warm-up steps (numba cache, first pair lists). ``--env
 KEY=VALUE`` sets a variable in the measured processes (e.g. NUMBA_THREADING_LAYER).
 
-    python benchmarks/sph_threads.py            # 3D: 100 steps, r-z: 6000 steps
-    python benchmarks/sph_threads.py --quick    # 3D: 30 steps, r-z: 1500 steps; about a minute
+    python benchmarks/sph_threads.py            # 3D: 200 steps, r-z: 6000 steps
+    python benchmarks/sph_threads.py --quick    # 3D: 40 steps, r-z: 800 steps; about a minute
 
-The governor's trials of another count cost a few per cent of a short run (the first
-windows try often); the full run shows the long-run ratio.
+The governor's trials of another count take a larger share of a short run (a trial after
+4 windows of 0.1 s, then after 8, 16, ... 64 while trials lose): --quick shows a run's
+first seconds, the full run the long-run ratio.
 
 Last lines, ``name: value unit``: ``sph_threads_default`` (the default count) [threads],
 ``sph_threads_<case>_{quiet,loaded}_{1,default}`` (wall time per step) [ms] and
@@ -109,7 +110,7 @@ def main(argv=None) -> None:
         worker(args.worker, args.steps)
         return
     env = dict(kv.split("=", 1) for kv in args.env)
-    steps = {"3d_dambreak": 30 if args.quick else 100, "rz_case130": 1500 if args.quick else 6000}
+    steps = {"3d_dambreak": 40 if args.quick else 200, "rz_case130": 800 if args.quick else 6000}
     lines, default = [], None
     for case in args.cases:
         ms = {}
