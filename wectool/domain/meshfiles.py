@@ -9,6 +9,12 @@ A WAMIT geometric data file (.gdf, low-order) is plain text:
     then     4 vertices (x y z) per panel, 12 numbers per panel in free format
 
 Triangles are written as quads with a repeated last vertex, as WAMIT does.
+
+Binary STL (and other single-precision files) store float32 vertices: 0.1 m comes back as
+0.10000000149 m. :func:`float32_decimals` maps each such coordinate to the shortest decimal
+that rounds to the same float32 (0.1), the number the geometry was drawn with, so that a
+face drawn on a particle-lattice plane stays on it; it moves a vertex by at most half a
+float32 unit in the last place (6e-8 relative).
 """
 
 from __future__ import annotations
@@ -38,8 +44,20 @@ def read_mesh(path: str | Path) -> MeshHull:
         raise
     except Exception as exc:  # parser failures on a user's file
         raise MeshError(str(path), f"could not be read as a {suffix or 'mesh'} file ({exc.__class__.__name__}: {exc})") from None
-    vertices, faces = merge_vertices(vertices, faces)
+    vertices, faces = merge_vertices(float32_decimals(vertices), faces)
     return MeshHull(vertices, faces, name=str(path))
+
+
+def float32_decimals(vertices) -> np.ndarray:
+    """Vertices (float64) with every coordinate replaced by the shortest decimal that
+    rounds to the same float32, where all of them are float32 values (read from a
+    single-precision file); otherwise the vertices as they are."""
+    v = np.asarray(vertices, float)
+    if not np.all(np.isfinite(v)) or not np.array_equal(v, v.astype(np.float32).astype(float)):
+        return v
+    values, inverse = np.unique(v.astype(np.float32), return_inverse=True)
+    short = np.array([float(np.format_float_scientific(c, unique=True)) for c in values])
+    return short[inverse.reshape(v.shape)]
 
 
 def _read_trimesh(path: Path):

@@ -153,7 +153,7 @@ def hull_shape(hull, offset=(0.0, 0.0, 0.0)):
         if not hull.closed:
             raise SceneError("device.mesh", "an SPH body needs a closed hull mesh (with its deck); "
                              "this one is open at the waterline")
-        return Mesh(trimesh.Trimesh(hull.vertices + np.asarray(offset, float), hull.faces, process=False))
+        return Mesh(trimesh.Trimesh(hull.vertices, hull.faces, process=False), offset=tuple(float(c) for c in offset))
     raise SceneError("body.shape", f"unsupported shape {type(hull).__name__}; expected a Box, Cylinder, Mesh, "
                      "revolved profile or a Device hull")
 

@@ -54,6 +54,8 @@ class Box:
             xi = x[inside]
             lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
             d = np.concatenate([xi - lo, hi - xi], axis=1)
+            if lo[1] == hi[1]:  # a 2D rectangle has no faces across y
+                d[:, [1, 4]] = np.inf
             k = np.argmin(d, axis=1)
             ci = xi.copy()
             rows = np.arange(len(xi))
@@ -96,25 +98,39 @@ class Cylinder:
 
 @dataclass
 class Mesh:
-    """Closed triangle mesh (a trimesh.Trimesh or a file path readable by trimesh).
+    """Closed triangle mesh (a trimesh.Trimesh or a file path readable by trimesh), moved
+    by ``offset`` (x, y, z) [m].
 
-    Closest points are found triangle by triangle (Ericson's Voronoi-region test), the
-    inside by the generalised winding number (sum of the triangles' solid angles / 4pi):
-    O(points x faces), fine for the few-thousand-face hulls of a tank case.
+    Vertices stored in single precision (binary STL) are read as the decimals they were
+    drawn with (:func:`~wectool.domain.meshfiles.float32_decimals`), before the offset, so
+    that a face drawn on a lattice plane stays on it and the mesh of a box gives the
+    particles of the :class:`Box`. Closest points are found triangle by triangle
+    (Ericson's Voronoi-region test), the inside by the generalised winding number (sum of
+    the triangles' solid angles / 4pi): O(points x faces), fine for the few-thousand-face
+    hulls of a tank case. A point on the surface (closer than 1e-12 of the mesh size, the
+    float64 round-off of the closest point) is outside, as on the surface of a Box.
     """
 
     mesh: object
+    offset: tuple = (0.0, 0.0, 0.0)
 
     def __post_init__(self):
         import trimesh
 
+        from wectool.domain.errors import MeshError
+        from wectool.domain.meshfiles import float32_decimals
+
         if not isinstance(self.mesh, trimesh.Trimesh):
             self.mesh = trimesh.load(self.mesh, force="mesh")
         if not self.mesh.is_watertight:
-            from wectool.domain.errors import MeshError
-
             raise MeshError("mesh", "the mesh is not closed (watertight); cannot tell inside")
-        self.tri = np.asarray(self.mesh.vertices, float)[np.asarray(self.mesh.faces)]
+        offset = np.asarray(self.offset, float).reshape(3)
+        if not np.all(np.isfinite(offset)):
+            raise SceneError("mesh.offset", f"{self.offset!r}; must be finite (x, y, z) [m]")
+        vertices = float32_decimals(self.mesh.vertices) + offset
+        self.mesh = trimesh.Trimesh(vertices, np.asarray(self.mesh.faces), process=False)
+        self.tri = vertices[np.asarray(self.mesh.faces)]
+        self.on_surface = 1e-12 * max(float(np.ptp(vertices, axis=0).max()), 1.0)
 
     def winding(self, x):
         total = np.zeros(len(x))
@@ -138,7 +154,7 @@ class Mesh:
 
     def sdf(self, x):
         d = np.linalg.norm(self.closest_surface(x) - x, axis=1)
-        return np.where(self.winding(x) > 0.5, -d, d)
+        return np.where((d > self.on_surface) & (self.winding(x) > 0.5), -d, d)
 
 
 def _closest_on_triangle(p, a, b, c):

@@ -377,11 +377,7 @@ def body_geometry(body: BodySpec, spec: TankSpec, displaced: bool = False):
     if body.shape == "revolved":
         return revolved(body.profile, offset=tuple(p))
     if body.shape == "mesh":
-        import trimesh
-
-        mesh = trimesh.load(body.file, force="mesh")
-        mesh.apply_translation(p)
-        return Mesh(mesh)
+        return Mesh(body.file, offset=tuple(p))
     return hull_shape(spec.device.hull, tuple(p))
 
 
