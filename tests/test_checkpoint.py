@@ -1,5 +1,7 @@
 """SPH checkpoints: a restored run continues bit for bit (one thread), a killed `wectool run`
-resumes to the same time series as an uninterrupted one, SIGTERM saves and stops cleanly."""
+resumes to the same time series as an uninterrupted one, SIGTERM saves and stops cleanly, and a
+test = "tank" scene (AWAS piston, floating box, gauges) resumed from a checkpoint writes the
+uninterrupted series."""
 
 from __future__ import annotations
 
@@ -212,3 +214,77 @@ def test_unstable_run_keeps_the_last_good_checkpoint(tmp_path):
     t_fail = h5py.File(out / "tiny_sph.h5", "r").attrs["t_end"]
     t_ckpt = checkpoint.load(out / "tiny_sph.checkpoint.h5", full=False)["t"]
     assert 0.0 < t_ckpt < t_fail
+
+
+def _tank_scene(tmp_path):
+    """A test = "tank" scene (2-D, dp = 0.02 m, 930 fluid + 618 boundary particles): a
+    piston with active absorption (AWAS) in regular waves, a damping zone, a box floating
+    in surge, heave and pitch on a spring-damper PTO, trimmed after 0.05 s of settling,
+    and elevation, pressure and velocity gauges; 0.4 s with a checkpoint every 0.1 s."""
+    from wectool.scene import scene_from_dict
+
+    raw = {"scene": {"name": "resume", "test": "tank", "method": "sph"},
+           "waves": {"type": "regular", "height": 0.04, "period": 0.8},
+           "run": {"duration": 0.4},
+           "sph": {"dp": 0.02, "every": 0.01, "threads": 1, "settle": 0.05, "checkpoint_every": 0.1,
+                   "tank": {"dim": 2, "length": 1.6, "depth": 0.24, "wall_height": 0.1},
+                   "wavemaker": {"type": "piston", "ramp": 0.8, "absorb": True},
+                   "damping": [{"origin": [1.2, 0.0], "length": 0.4}],
+                   "body": [{"name": "box", "shape": "box", "size": [0.2, 0.1], "position": [0.8, 0.0],
+                             "density": 500.0, "dofs": ["surge", "heave", "pitch"],
+                             "pto": {"k": 10.0, "c": 30.0}}],
+                   "gauge": [{"name": "eta", "kind": "elevation", "position": [0.4, 0.0]},
+                             {"name": "p", "kind": "pressure", "position": [0.4, -0.1]},
+                             {"name": "u", "kind": "velocity", "position": [1.1, -0.1]}]}}
+    return scene_from_dict(raw, base=tmp_path)
+
+
+def _datasets(path) -> dict:
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
+        out["attrs"] = {k: v for k, v in f.attrs.items() if k not in ("wall_s", "particle_steps_per_s")}
+    return out
+
+
+def test_tank_scene_resumed_at_a_checkpoint_gives_the_uninterrupted_series(tmp_path, monkeypatch, capsys):
+    """A tank scene stopped by SIGTERM just after its checkpoint at t = 0.2 s and resumed
+    (run_tank(resume=True), the path of `wectool run --resume`) writes the series of the
+    uninterrupted run bit for bit at one thread: every body column, the group forces
+    and the gauge records."""
+    from wectool.domain.errors import Interrupted
+    from wectool.tanks.run import run_tank
+
+    scene = _tank_scene(tmp_path)
+    ref = run_tank(scene, tmp_path / "ref", progress=False)
+    assert ref.failure is None
+    write = checkpoint.Checkpointer.write
+
+    def write_then_stop(self, sim):  # the signal arrives just after the checkpoint past 0.2 s
+        path = write(self, sim)
+        if sim.t >= 0.2 and self.requested is None:
+            signal.raise_signal(signal.SIGTERM)
+        return path
+
+    monkeypatch.setattr(checkpoint.Checkpointer, "write", write_then_stop)
+    with pytest.raises(Interrupted, match="stopped by SIGTERM"):
+        run_tank(scene, tmp_path / "run", progress=False)
+    monkeypatch.setattr(checkpoint.Checkpointer, "write", write)
+    out = tmp_path / "run"
+    t_ckpt = checkpoint.load(out / "resume_sph.checkpoint.h5", full=False)["t"]
+    with h5py.File(out / "resume_sph.partial.h5", "r") as f:
+        assert 0.2 <= f["time"][-1] <= t_ckpt < 0.25
+    capsys.readouterr()
+    resumed = run_tank(scene, out, progress=False, resume=True)
+    assert f"resumed from {out / 'resume_sph.checkpoint.h5'} at t = " in capsys.readouterr().out
+    assert resumed.failure is None and not (out / "resume_sph.checkpoint.h5").exists()
+    a, b = _datasets(ref.series), _datasets(resumed.series)
+    assert len(a["time"]) == 41 and sorted(a) == sorted(b)
+    assert {"body/box/heave", "body/box/rotation", "body/box/pto_force", "force/piston", "probe/eta", "probe/p",
+            "probe/u"} <= set(a)
+    assert np.ptp(a["body/box/heave"]) > 1e-4 and np.ptp(a["probe/eta"]) > 1e-3  # the box and the waves move
+    for k in a:
+        if k == "attrs":
+            assert b[k].keys() == a[k].keys() and all(np.array_equal(b[k][n], a[k][n]) for n in a[k]), k
+        else:
+            np.testing.assert_array_equal(b[k], a[k], err_msg=k)
