@@ -9,7 +9,8 @@ or :func:`focused_wave` :class:`Components`), :class:`RigidBody` bodies
 Beaches are :class:`Slope` or :class:`Polyline` beds (:func:`beach`); :class:`Symmetry`
 and :class:`Periodic` planes cut the domain; :class:`Probe` gauges record the free-surface
 elevation, pressure or velocity. A run that leaves its range of validity stops with a named
-:class:`~wectool.sph.stability.Diagnosis` (what, where, when, what to change).
+:class:`~wectool.sph.stability.Diagnosis` (what, where, when, what to change); a wave breaking
+at the paddle warns with :class:`~wectool.sph.stability.PaddleWaveBreaking`.
 
 A 2-D box (0.3 m x 0.2 m, half the density of water) heaving in piston waves over a
 1:2 beach (docs/user-guide.md, "Building your own SPH scene")::
@@ -70,6 +71,7 @@ from wectool.sph.stability import (
     DensityOutOfBounds,
     Diagnosis,
     NonFiniteState,
+    PaddleWaveBreaking,
     ParticleLeftDomain,
     SoundSpeedExceeded,
     TimeStepCollapse,
@@ -91,4 +93,4 @@ __all__ = ["Settings", "Case", "Simulation", "run", "Box", "Cylinder", "Mesh", "
            "Polyline", "beach", "DampingZone", "Periodic", "Symmetry", "Probe", "PrescribedMotion", "Piston", "Flap", "Components", "focused_wave",
            "RigidBody", "mass_properties", "spring_damper", "Particles", "WEC_COEFH", "DAMBREAK_COEFH",
            "Diagnosis", "NonFiniteState", "DensityOutOfBounds", "SoundSpeedExceeded", "ParticleLeftDomain",
-           "TimeStepCollapse", "BodyLeftTank"]
+           "TimeStepCollapse", "BodyLeftTank", "PaddleWaveBreaking"]

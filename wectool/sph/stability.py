@@ -20,6 +20,13 @@ the simulation box. Each is an :class:`~wectool.domain.errors.InstabilityError` 
 the short tag, ``advice`` the fix) carrying ``t`` [s], ``step`` and ``where`` (particle id
 or body name and position [m]). A target wave beyond the breaking limit is refused by the
 wavemaker itself (:func:`wectool.sph.wavetheory.check_breaking`).
+
+During the run a wavemaker watches its own surface gauge (:class:`BreakingWatch`) and warns
+once with :class:`PaddleWaveBreaking` (a RuntimeWarning: the run goes on) when a wave there
+is higher than Miche's limit H = 0.142 tanh(kh) L of its own period (Miche 1944), or the
+surface there overturns (water over air in the gauge's column): reflections from the far
+end, the absorption correction, wave groups or the ramp can make a wave the target check
+did not see.
 """
 
 from __future__ import annotations
@@ -30,6 +37,8 @@ import numpy as np
 from numba import njit, prange
 
 from wectool.domain.errors import InstabilityError
+from wectool.domain.waves import wavenumber
+from wectool.sph.wavetheory import MICHE
 
 ADVICE_DT = ("Use a smaller time step (leave dt unset for the CFL-controlled variable step) "
              "or a smaller cfl.")
@@ -178,3 +187,84 @@ def check_body_inside(sim, name: str, lo, hi, center) -> None:
             "out, a heavier one sinks), its external and PTO forces, its DOF locks and its initial offset; "
             "enlarge the domain (Simulation(domain=...)) if it really goes there.",
             t=sim.t, step=sim.steps, where=f"CoG at {np.round(center, 4).tolist()} m")
+
+
+class PaddleWaveBreaking(RuntimeWarning):
+    """A wave breaking at a wavemaker during the run: ``t`` [s], ``where`` (the paddle and
+    its gauge), ``height`` [m] (crest to trough; for an overturning surface the water's
+    depth over the air), ``limit`` [m] (Miche's height at the wave's period; nan for an
+    overturning surface) and ``advice``."""
+
+    def __init__(self, message: str, advice: str, *, t: float, where: str, height: float, limit: float):
+        self.message, self.advice, self.where = message, advice, where
+        self.t, self.height, self.limit = float(t), float(height), float(limit)
+        super().__init__(f"{message} at t = {t:.4g} s, {where}. {advice}")
+
+
+ADVICE_BREAKING = ("Use a smaller stroke (a lower wave), a longer period or deeper water, or absorb what "
+                   "comes back to the paddle (a beach, a damping zone, active absorption).")
+
+
+class BreakingWatch:
+    """Wave-by-wave heights at a wavemaker's surface gauge (zero up-crossing analysis): a
+    wave runs from an up-crossing of the still-water level to the next, its height H is
+    its crest minus its trough and its period T the time between the crossings. It is
+    beyond Miche's limit when H > 0.142 tanh(kh) L, with k = 2 pi/L from the linear
+    dispersion relation at T in ``depth`` [m]. A crossing counts once the surface has
+    passed +``band`` after -``band`` [m] (a fraction of dp: the noise of the kernel-sum
+    surface makes no waves of its own). :meth:`update` returns (H, T, limit) of a wave
+    beyond the limit as it completes, else None."""
+
+    FIELDS = ("band", "side", "t_prev", "eta_prev", "t_cross", "t_start", "crest", "trough")
+
+    def __init__(self, depth: float, band: float, g: float):
+        self.depth, self.band, self.g = float(depth), float(band), float(g)
+        self.side, self.t_prev, self.eta_prev = 0.0, math.nan, math.nan
+        self.t_cross = self.t_start = math.nan
+        self.crest, self.trough = -math.inf, math.inf
+
+    def limit(self, period: float) -> float:
+        """Miche's breaking height [m] of a wave of ``period`` [s] in the watch's depth."""
+        k = float(wavenumber(2 * math.pi / period, self.depth, self.g))
+        return MICHE * math.tanh(k * self.depth) * 2 * math.pi / k
+
+    def update(self, t: float, eta: float):
+        if not math.isfinite(eta):
+            return None
+        if self.eta_prev <= 0.0 < eta:  # the latest up-crossing, interpolated
+            self.t_cross = self.t_prev + (t - self.t_prev) * (-self.eta_prev) / (eta - self.eta_prev)
+        self.t_prev, self.eta_prev = t, eta
+        self.crest, self.trough = max(self.crest, eta), min(self.trough, eta)
+        out = None
+        if eta < -self.band:
+            self.side = -1.0
+        elif eta > self.band and self.side < 0:  # a wave ends and the next begins
+            self.side = 1.0
+            if math.isfinite(self.t_start) and self.t_cross > self.t_start:
+                height, period = self.crest - self.trough, self.t_cross - self.t_start
+                limit = self.limit(period)
+                if height > limit:
+                    out = (height, period, limit)
+            self.t_start, self.crest, self.trough = self.t_cross, eta, eta
+        return out
+
+    def state(self) -> dict:
+        return {n: float(getattr(self, n)) for n in self.FIELDS}
+
+    def restore(self, state: dict) -> None:
+        for n in self.FIELDS:
+            setattr(self, n, float(state[n]))
+
+
+def overturned(sum_w, z, dp: float):
+    """Water over air in a vertical column of kernel sums ``sum_w`` at heights ``z``
+    (ascending, uniform): the thickness [m] of the thickest water layer (sum >= 0.5) lying
+    on an air gap (sum < 0.5) that lies on water, the gap and the layer each at least
+    ``dp`` thick (a lone particle or a thin film is no overturning surface); 0 where none."""
+    wet = np.asarray(sum_w) >= 0.5
+    if not np.any(~wet[:-1] & wet[1:]):  # no air below water: nothing overturns
+        return 0.0
+    bounds = np.concatenate([[0], np.flatnonzero(wet[1:] != wet[:-1]) + 1, [len(wet)]])
+    is_wet, size = wet[bounds[:-1]], np.diff(bounds) * float(z[1] - z[0])  # runs from the bottom up
+    over = is_wet[:-2] & ~is_wet[1:-1] & is_wet[2:] & (size[1:-1] >= dp) & (size[2:] >= dp)
+    return float(size[2:][over].max(initial=0.0))

@@ -33,6 +33,12 @@ over tau_d; set-down and the bias of the measured surface are ~0.03 H) is remove
 the integrated correction x_corr leaks back to zero over tau_d,
 u_corr = G*(e_f - <e_f>_tau_d) - x_corr/tau_d, so the paddle stays centred.
 
+Breaking at the paddle (``watch_breaking``, on by default): the same gauge (set up alike
+without absorption) feeds a wave-by-wave watch (:class:`~wectool.sph.stability.BreakingWatch`)
+that warns once per run (:class:`~wectool.sph.stability.PaddleWaveBreaking`) when a wave
+there is higher than Miche's limit 0.142 tanh(kh) L of its period or its column shows
+water over air (an overturning surface).
+
 Use (a hook of :class:`runner.Simulation`)::
 
     pad = Piston.from_wave("piston", RegularWave(0.09, 1.54, depth=2.0), x0=0.0,
@@ -53,6 +59,12 @@ from wectool.domain.errors import SceneError, check_range
 from wectool.domain.waves import GRAVITY, wavenumber
 from wectool.sph.damping import full_step
 from wectool.sph.output import interpolate, surface_height
+from wectool.sph.stability import (
+    ADVICE_BREAKING,
+    BreakingWatch,
+    PaddleWaveBreaking,
+    overturned,
+)
 from wectool.sph.wavetheory import (
     Components,
     bound_coefficient,
@@ -123,7 +135,8 @@ class Piston:
     5*T_peak), ``delay`` [s] applied to the error (None: d/c at the peak frequency).
 
     ``history`` collects (t, x_paddle, u_paddle, eta_target, eta_measured) on full steps
-    when ``record`` is set (x and u at the still-water level).
+    when ``record`` is set (x and u at the still-water level). ``watch_breaking``: warn
+    when a wave breaks at the gauge (module doc).
     """
 
     group: object
@@ -150,6 +163,7 @@ class Piston:
     max_displacement: float | None = None
     max_velocity: float | None = None
     max_acceleration: float | None = None
+    watch_breaking: bool = True
 
     def __post_init__(self):
         self.omega = np.atleast_1d(np.asarray(self.omega, dtype=float))
@@ -167,7 +181,7 @@ class Piston:
             check_range(f"wavemaker.{name}", getattr(self, name), 0.0)
         for name in LIMITS:
             _optional(f"wavemaker.{name}", getattr(self, name))
-        for name in ("absorb", "drift_correction", "record"):
+        for name in ("absorb", "drift_correction", "record", "watch_breaking"):
             if not isinstance(getattr(self, name), bool):
                 raise SceneError(f"wavemaker.{name}", f"expected True or False, got {getattr(self, name)!r}")
         if self.order not in (1, 2) or isinstance(self.order, bool):
@@ -194,6 +208,7 @@ class Piston:
         self.x_corr = self.u_corr = self.err_f = self.err_mean = 0.0
         self._u_last = self._t_last = None
         self._warned = set()
+        self._watch = None
 
     def _check_absorption_options(self) -> None:
         if self.gain is not None and self.gain != "peak":
@@ -306,10 +321,40 @@ class Piston:
         """Depth-mean of the paddle's displacement profile f (1 at the still-water level)."""
         return 1.0
 
-    def _setup_absorption(self, sim) -> None:
+    def _setup_gauge(self, sim) -> bool:
+        """The surface gauge in front of the paddle (distance, column, still-water offset);
+        False where it finds no free surface near the still-water level."""
         h_k, dp = sim.settings.h, sim.settings.dp
         if self.gauge_distance is None:
             self.gauge_distance = max(0.1 * self.depth, 2 * h_k + self.max_excursion + dp)
+        span = max(0.25 * self.depth, 3.0 * float(np.abs(self.amplitude).sum()), 4 * h_k)
+        lo = self.still_water - min(span, self.depth - dp)
+        self.gauge_z = np.arange(lo, self.still_water + span, 0.25 * dp)
+        # the kernel-sum surface of still water lies ~0.1 dp below it: measure from it
+        self.eta_offset = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z, self.gauge_y)
+        return bool(math.isfinite(self.eta_offset) and self.gauge_z[0] < self.eta_offset < self.gauge_z[-1]
+                    and abs(self.eta_offset - self.still_water) < 2 * dp)
+
+    def _setup(self, sim) -> None:
+        """Gauge, absorption and breaking watch at the first call."""
+        if not (self.absorb or self.watch_breaking):
+            return
+        found = self._setup_gauge(sim)
+        if not found:
+            x = self.x0 + self.gauge_distance
+            where = (f"the surface gauge at x = {x:.4g} m finds the free surface at {self.eta_offset:.4g} m, not at "
+                     f"the still-water level z = {self.still_water:.4g} m given to the wavemaker")
+            if self.absorb:
+                raise SceneError("wavemaker.still_water", f"{where}: set still_water to the tank's water level "
+                                 "(and depth to its depth there)")
+            warnings.warn(f"wavemaker {self.group!r}: {where}; breaking at the paddle is not watched",
+                          RuntimeWarning, stacklevel=3)
+        elif self.watch_breaking:
+            self._watch = BreakingWatch(self.depth, 0.5 * sim.settings.dp, self.g)
+        if self.absorb:
+            self._setup_absorption()
+
+    def _setup_absorption(self) -> None:
         if self.gain is None:
             self.gain = math.sqrt(self.g / self.depth) / self.profile_mean()
         elif self.gain == "peak":  # omega*S/H: the linear absorption gain, exact at the peak
@@ -332,18 +377,6 @@ class Piston:
         if self.order == 2:
             k = float(self.k[0])
             self.gauge_amp2 = self.a0[:1] ** 2 * bound_coefficient(k, self.depth) * np.exp(-2j * k * d)
-        span = max(0.25 * self.depth, 3.0 * float(np.abs(self.amplitude).sum()), 4 * h_k)
-        lo = self.still_water - min(span, self.depth - dp)
-        self.gauge_z = np.arange(lo, self.still_water + span, 0.25 * dp)
-        # the kernel-sum surface of still water lies ~0.1 dp below it: measure from it
-        x = self.x0 + d
-        self.eta_offset = elevation(sim, x, self.gauge_z, self.gauge_y)
-        if not (math.isfinite(self.eta_offset) and self.gauge_z[0] < self.eta_offset < self.gauge_z[-1]
-                and abs(self.eta_offset - self.still_water) < 2 * dp):
-            raise SceneError("wavemaker.still_water", f"the absorption gauge at x = {x:.4g} m finds the free "
-                             f"surface at {self.eta_offset:.4g} m, not at the still-water level "
-                             f"z = {self.still_water:.4g} m given to the wavemaker: set still_water to the "
-                             "tank's water level (and depth to its depth there)")
 
     def _delayed_error(self, t: float) -> float:
         """Error at time t (linear interpolation in the recorded history; 0 before it)."""
@@ -393,6 +426,27 @@ class Piston:
                               f"limit {limit:.4g} (absorption correction; the motion is not clipped)",
                               RuntimeWarning, stacklevel=2)
 
+    def _watch_breaking(self, sim, t: float, sums) -> None:
+        """Feed the gauge's surface to the breaking watch; warn once per run."""
+        eta = surface_height(sums, self.gauge_z) - self.eta_offset
+        wave = self._watch.update(t, eta)
+        over = overturned(sums, self.gauge_z, sim.settings.dp)
+        if "breaking" in self._warned or (wave is None and over == 0.0):
+            return
+        self._warned.add("breaking")
+        where = f"wavemaker {self.group!r}, its surface gauge at x = {self.x0 + self.gauge_distance:.4g} m"
+        if wave is not None:
+            height, period, limit = wave
+            k = float(wavenumber(2 * math.pi / period, self.depth, self.g))
+            message = (f"a wave of height {height:.4g} m (crest to trough, period {period:.4g} s) at the paddle is "
+                       f"above Miche's breaking limit 0.142 tanh(kh) L = {limit:.4g} m (L = {2 * math.pi / k:.4g} m, "
+                       f"kh = {k * self.depth:.3g}, depth {self.depth:.4g} m): it breaks there")
+        else:
+            height, limit = over, math.nan
+            message = f"the surface at the paddle overturns ({over:.4g} m of water over air): the wave breaks there"
+        warnings.warn(PaddleWaveBreaking(message, ADVICE_BREAKING, t=t, where=where, height=height, limit=limit),
+                      stacklevel=3)
+
     # -- checkpoints ----------------------------------------------------------------------
 
     STATE = ("_ready", "x_corr", "u_corr", "err_f", "err_mean", "gauge_distance", "gain",
@@ -407,6 +461,9 @@ class Piston:
         if hasattr(self, "_errors"):
             out["errors"] = np.array(self._errors, float).reshape(-1, 2)
         out["history"] = np.array(self.history, float).reshape(-1, 5)
+        if self._watch is not None:
+            out["watch"] = self._watch.state()
+        out["warned"] = ",".join(sorted(self._warned))
         return out
 
     def restore(self, state: dict) -> None:
@@ -416,6 +473,11 @@ class Piston:
         if "errors" in state:
             self._errors = deque((float(t), float(e)) for t, e in state["errors"])
         self.history = [tuple(float(v) for v in row) for row in state["history"]]
+        self._watch = None
+        if "watch" in state:
+            self._watch = BreakingWatch(self.depth, math.nan, self.g)  # band from the state
+            self._watch.restore(state["watch"])
+        self._warned = set(filter(None, state.get("warned", "").split(",")))
 
     # -- the hook -------------------------------------------------------------------------
 
@@ -431,15 +493,17 @@ class Piston:
 
     def __call__(self, sim, t: float, dt: float) -> None:
         if not self._ready:
-            if self.absorb:
-                self._setup_absorption(sim)
+            self._setup(sim)
             self._ready = True
         full = full_step(sim, t)
         eta_t = eta_m = math.nan
-        if self.absorb and full:
-            eta_m = elevation(sim, self.x0 + self.gauge_distance, self.gauge_z,
-                              self.gauge_y) - self.eta_offset
-            eta_t = self._absorb(sim, t, dt, eta_m)
+        if full and (self.absorb or self._watch is not None):
+            sums = column_sums(sim, self.x0 + self.gauge_distance, self.gauge_z, self.gauge_y)
+            if self.absorb:
+                eta_m = surface_height(sums, self.gauge_z) - self.eta_offset
+                eta_t = self._absorb(sim, t, dt, eta_m)
+            if self._watch is not None:
+                self._watch_breaking(sim, t, sums)
         x, u = self.nominal(t)
         # predictor stage: extrapolate the correction over the half step
         xc = self.x_corr if full else self.x_corr + self.u_corr * dt
@@ -498,15 +562,21 @@ class Flap(Piston):
         p.ghost[2, idx] = -s * gx + c * gz
 
 
-def elevation(sim, x: float, z, y: float = 0.0) -> float:
-    """Free-surface elevation [m] at (x, y): highest z of the column ``z`` (ascending)
-    where the fluid kernel sum crosses 0.5 (the :class:`output.Probe` method, on a short
-    column for speed); nan where the column holds no fluid."""
+def column_sums(sim, x: float, z, y: float = 0.0) -> np.ndarray:
+    """Fluid kernel sums (the fraction of the kernel filled with water) at heights ``z``
+    of the vertical through (x, y)."""
     col = np.column_stack([np.full_like(z, x), np.full_like(z, y), z])
     if getattr(sim, "device", None) is not None:  # the CUDA backend: the column's sums from the device
-        return surface_height(sim.device.kernel_sums(sim, col)[:, 0], z)
+        return sim.device.kernel_sums(sim, col)[:, 0]
     nl = sim.neighbours
     out = np.empty((len(z), 5))
     interpolate(col, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start, *nl.grid.args()[:-1],
                 sim.cell_slack(), sim.cst, out)
-    return surface_height(out[:, 0], z)
+    return out[:, 0]
+
+
+def elevation(sim, x: float, z, y: float = 0.0) -> float:
+    """Free-surface elevation [m] at (x, y): highest z of the column ``z`` (ascending)
+    where the fluid kernel sum crosses 0.5 (the :class:`output.Probe` method, on a short
+    column for speed); nan where the column holds no fluid."""
+    return surface_height(column_sums(sim, x, z, y), z)
