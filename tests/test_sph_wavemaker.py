@@ -113,24 +113,33 @@ def test_second_order_stroke_shallow_limit_madsen():
         assert x2.imag < 0 and abs(x2.real) < 1e-8 * abs(x2)
 
 
-@pytest.mark.parametrize("kh", [0.4, 1.16, 2.5])
-def test_second_order_solution_satisfies_its_conditions(kh):
-    """The second-order piston solution checked numerically against its boundary-value
-    problem (Schaffer 1996, eqs. for the superharmonics): the first-order modes give the
-    piston's uniform velocity at the face and the target progressive amplitude; the forced
-    second-order potentials satisfy g phi2_z + phi2_tt = -(|grad phi1|^2)_t + phi1_t
-    (g phi1_z + phi1_tt)_z / g at z = 0 with the right side from finite differences of
-    phi1; what they leave of the paddle condition phi2_x(0, z) = X2_t - X1 phi1_xx(0, z),
-    projected by quadrature on the free mode cosh(k2 (z + h)), vanishes (no spurious free
-    wave), and would not without X2."""
+@pytest.mark.parametrize("kh, hinge", [(0.4, None), (1.16, None), (2.5, None), (1.16, 0.0), (0.4, 0.3), (2.5, 0.3)])
+def test_second_order_solution_satisfies_its_conditions(kh, hinge):
+    """The second-order solution of a piston (hinge None) and of flaps hinged on the floor
+    and 0.3 h above it, checked numerically against its boundary-value problem (Schaffer
+    1996, eqs. for the superharmonics): the first-order modes give the paddle's velocity
+    X1_t f(z) at the face and the target progressive amplitude; the forced second-order
+    potentials satisfy g phi2_z + phi2_tt = -(|grad phi1|^2)_t + phi1_t (g phi1_z +
+    phi1_tt)_z / g at z = 0 with the right side from finite differences of phi1; what they
+    leave of the paddle condition phi2_x(0, z) = X2_t f - X1 f phi1_xx(0, z) + X1 f'
+    phi1_z(0, z), projected by quadrature on the free mode cosh(k2 (z + h)), vanishes (no
+    spurious free wave), and would not without X2 (to 1e-3 for a flap: the trapezoid rule
+    on the kink of its profile at the hinge)."""
     from wectool.sph.wavemaker import second_order_solution
 
     h, a = 1.0, 0.02
     k = kh / h
     w = math.sqrt(G * k * math.tanh(kh))
-    sol = second_order_solution(a, w, h, modes=100)
+    sol = second_order_solution(a, w, h, modes=100, hinge=hinge)
     K, P, K2, A2, x1, x2, k2 = sol["K"], sol["P"], sol["K2"], sol["A2"], sol["X1"], sol["X2"], sol["k2"]
     h = sol["depth"]
+    s_h = -math.inf if hinge is None else sol["hinge"]
+
+    def profile(z):  # f and f' of the paddle's displacement, s = z + h above the floor
+        if math.isinf(s_h):
+            return np.ones_like(z), np.zeros_like(z)
+        above = z + h >= s_h
+        return np.where(above, (z + h - s_h) / (h - s_h), 0.0), np.where(above, 1.0 / (h - s_h), 0.0)
 
     def phi1(x, z):
         return np.sum(P[:, None] * np.cos(np.outer(K, z + h)) * np.exp(-K * x)[:, None], axis=0)
@@ -139,9 +148,9 @@ def test_second_order_solution_satisfies_its_conditions(kh):
         return np.sum(A2[:, None] * np.cos(np.outer(K2, z + h)) * np.exp(-K2 * x)[:, None], axis=0)
 
     d = 1e-4
-    z_in = np.linspace(-0.9 * h, -0.1 * h, 9)
+    z_in = np.linspace(-0.85 * h, -0.15 * h, 8)  # (not at a hinge: its kink converges slowly)
     u_face = (phi1(d, z_in) - phi1(-d, z_in)) / (2 * d)
-    np.testing.assert_allclose(u_face, 1j * w * x1, rtol=0.02)
+    np.testing.assert_allclose(u_face, 1j * w * x1 * profile(z_in)[0], rtol=0.02, atol=1e-3 * abs(w * x1))
     assert -1j * w / G * P[0] * np.cos(K[0] * h) == pytest.approx(a, rel=1e-12)
     for x in (0.1 * h, 0.5 * h, 1.5 * h):
         zz = np.array([-2 * d, -d, 0.0, d, 2 * d])
@@ -155,14 +164,37 @@ def test_second_order_solution_satisfies_its_conditions(kh):
         assert abs(lhs - rhs) < 1e-3 * abs(rhs)
     z = np.linspace(-h, 0.0, 4001)
     free = np.cosh(k2 * (z + h))
+    f, df = profile(z)
 
-    def projected(kv, coef):  # int coef*cos(K (z + h)) cosh(k2 (z + h)) dz by the trapezoid rule
-        return sum(coef[i:i + 1000] @ np.trapezoid(np.cos(np.outer(kv[i:i + 1000], z + h)) * free, z, axis=1)
+    def projected(kv, coef, weight=1.0, mode=np.cos):  # int coef*weight*mode(K (z + h)) cosh(k2 (z + h)) dz
+        return sum(coef[i:i + 1000] @ np.trapezoid(mode(np.outer(kv[i:i + 1000], z + h)) * weight * free, z, axis=1)
                    for i in range(0, len(kv), 1000))
 
-    left = -0.5 * x1 * projected(K, K * K * P) - projected(K2, -K2 * A2)  # without X2
-    residual = 2j * w * x2 * np.trapezoid(free, z) + left
-    assert abs(residual) < 1e-4 * abs(left)
+    # without X2: -X1 f phi1_xx + X1 f' phi1_z (phi1_z = -K P sin) - phi2_x of the forced potentials
+    left = (-0.5 * x1 * projected(K, K * K * P, f) - 0.5 * x1 * projected(K, K * P, df, np.sin)
+            - projected(K2, -K2 * A2))
+    residual = 2j * w * x2 * np.trapezoid(f * free, z) + left
+    assert abs(residual) < (1e-4 if hinge is None else 1e-3) * abs(left)
+
+
+def test_flap_second_order_stroke_limits():
+    """A flap hinged far under the floor (200 h) is a piston at second order too (to the
+    0.5 % its profile varies over the depth); in shallow water a flap hinged on the floor
+    needs twice the piston's second-order stroke, as at first order: the volume it sweeps,
+    X (h + eta)^2/(2h) against the piston's X (h + eta), gives (h/2) X2f_t + (X1f eta1)_t
+    = h X2p_t + (X1p eta1)_t with X1f = 2 X1p, i.e. X2f = 2 X2p - X1p a/h, to O((kh)^2)."""
+    h, a = 1.0, 0.01
+    for kh in (0.05, 0.4, 1.16, 2.5):
+        w = math.sqrt(G * kh / h * math.tanh(kh))
+        assert second_order_stroke(a, w, h, hinge=-200.0) == pytest.approx(second_order_stroke(a, w, h), rel=0.01)
+    for kh in (0.05, 0.1):
+        w = math.sqrt(G * kh / h * math.tanh(kh))
+        x2p, x2f = second_order_stroke(a, w, h), second_order_stroke(a, w, h, hinge=0.0)
+        x1p = -1j * stroke_ratio(kh) * a
+        assert abs(x2f / x2p - 2) < 4 * kh**2
+        assert abs(x2f - (2 * x2p - x1p * a / h)) < kh**2 * abs(x2f)
+    flap = Flap.from_wave("flap", RegularWave(0.04, 1.3, depth=0.4), order=2)  # the paddle moves by it
+    assert flap.stroke2 == second_order_stroke(0.02, flap.omega[0], 0.4, hinge=0.0)
 
 
 # -- target waves -----------------------------------------------------------------------------
@@ -305,8 +337,6 @@ def test_bad_waves_refused():
         RegularWave(0.1, -1.5, depth=0.5)
     with pytest.raises(SceneError, match="order"):
         Piston.from_wave("piston", IrregularWave(0.05, 1.5, depth=0.5, duration=50.0), order=2)
-    with pytest.raises(SceneError, match="order"):
-        Flap.from_wave("piston", RegularWave(0.05, 1.5, depth=0.5), order=2)
     with pytest.raises(SceneError, match="hinge"):
         Flap.from_wave("piston", RegularWave(0.05, 1.5, depth=0.5), still_water=0.4, hinge=0.5)
 

@@ -6,7 +6,7 @@ X(t) = sum_n Re(X_n exp(i omega_n t)) from the target components (complex elevat
 amplitudes a_n at x = 0 of the tank frame, waves in +x; :mod:`wavetheory`): each
 component gets the first-order transfer function of its paddle (piston or flap, Biesel
 1951), the paddle velocity in phase with the progressive elevation at the rest face x0:
-X_n = -i*(S/H)_n*a_n*exp(-i*k_n*x0). ``order=2`` (piston, regular waves) adds the
+X_n = -i*(S/H)_n*a_n*exp(-i*k_n*x0). ``order=2`` (piston or flap, regular waves) adds the
 second-order motion X2 that generates the Stokes bound harmonic without a spurious free
 one (Madsen 1971, Schaffer 1996). The motion starts at ``start`` [s] and is ramped over
 ``ramp`` [s], r = (1 - cos(pi*(t - start)/ramp))/2 (r^2 on the second order); phases stay
@@ -118,7 +118,7 @@ class Piston:
     [m] at rest, generating components ``omega`` [rad/s], ``amplitude`` (complex elevation
     amplitudes [m], phases at x = 0, t = 0) in water of ``depth`` [m] with its still-water
     level at z = ``still_water`` [m]; motion from ``start`` [s], ramped over ``ramp`` [s];
-    ``order`` 1 or 2 (2: one regular component, piston only).
+    ``order`` 1 or 2 (2: one regular component).
 
     Components below 1e-4 of the largest amplitude are dropped (they cost, not count).
     A single component steeper than H/L = 0.142 tanh(kh) (several: Hs over the peak
@@ -199,10 +199,11 @@ class Piston:
         self.stroke = -1j * self.a0 * ratio  # X_n [m]
         self.stroke2 = 0.0j
         if self.order == 2:
-            if len(self.omega) != 1 or self.hinge_height is not None:
+            if len(self.omega) != 1:
                 raise SceneError("wavemaker.order", "second-order generation is for a regular wave (one "
-                                 "component) on a piston")
-            self.stroke2 = second_order_stroke(self.a0[0], self.omega[0], self.depth, self.g)
+                                 "component)")
+            self.stroke2 = second_order_stroke(self.a0[0], self.omega[0], self.depth, self.g,
+                                               hinge=self.hinge_height)
         self._check_limits()
         self._ready = False
         self.x_corr = self.u_corr = self.err_f = self.err_mean = 0.0
@@ -522,7 +523,8 @@ class Flap(Piston):
     on the floor, still_water - depth; below the floor allowed; it must lie below the
     still-water level). The displacement X at the still-water level sets the angle
     theta = atan(X/(z_swl - z_hinge)); the particles (and their mDBC ghost vectors)
-    rotate rigidly from their rest positions. Other options as :class:`Piston` (order 1)."""
+    rotate rigidly from their rest positions (the face is then x = X f(z) exactly, the
+profile of the theory). Other options as :class:`Piston`."""
 
     hinge: float | None = None
 

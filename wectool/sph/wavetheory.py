@@ -14,15 +14,17 @@ Matching the paddle velocity with the modes of the wavemaker problem (Dean & Dal
 so H/S = 4 sinh(kh) k F_0/(sinh 2kh + 2kh) (Biesel 1951; piston (sinh^2 form), flap with
 a bottom hinge 4 sinh(kh)(kh sinh kh - cosh kh + 1)/(kh (sinh 2kh + 2kh))).
 
-Second order, regular wave, piston (Madsen 1971; Schaffer 1996, superharmonics): the
+Second order, regular wave, piston or flap (Madsen 1971; Schaffer 1996, superharmonics): the
 first-order field is the sum of modes phi_j = P_j cos(K_j s) exp(-K_j x) (K_0 = i k, K_m =
-kappa_m). Each pair (j, l) forces the second-order free-surface condition with
+kappa_m), P_j from the paddle velocity X1_t f(s) projected on cos(K_j s). Each pair (j, l) forces the second-order free-surface condition with
 exp(-(K_j + K_l) x) and has the forced solution A_jl cos(K_jl s) exp(-K_jl x),
 K_jl = K_j + K_l (the pair (0, 0) is the Stokes bound wave eta_2B = Re(A^2 k cosh kh
 (2 + cosh 2kh)/(4 sinh^3 kh) exp(2i(omega t - k x))), deep water k a^2/2; the others are
-local). What they leave of the paddle condition phi2_x(0, s) = X2_t - X1*phi1_xx(0, s)
+local). What they leave of the paddle condition (the kinematic condition on x = X1 f(s),
+expanded about x = 0) phi2_x(0, s) = X2_t f - X1 f phi1_xx(0, s) + X1 f' phi1_z(0, s)
 radiates as a spurious free wave of wavenumber k2 ((2 omega)^2 = g k2 tanh k2 h) unless
-the second-order paddle motion X2 cancels its projection on cosh(k2 s). Without the
+the second-order paddle motion X2 f cancels its projection on cosh(k2 s) (a piston: f = 1,
+f' = 0; a flap's X2 tends to twice the piston's in shallow water, as its first order). Without the
 evanescent modes this is the progressive-mode transfer function, which tends to Madsen's
 long-wave stroke H^2/(32 h) (3 cosh kh/sinh^3 kh - 2 S/H) in shallow water; the local
 terms matter from kh ~ 0.5 (a factor 3.9 on |X2| at kh = 1.16, near the zero of the
@@ -145,7 +147,31 @@ def gauge_transfer(omega: float, depth: float, distance: float, modes: int = 400
     return complex(np.exp(-1j * k * distance) + np.sum(eta_m / eta_0 * np.exp(-kap * distance)))
 
 
-# -- second order (regular waves, piston) -------------------------------------------------------
+# -- second order (regular waves, piston or flap) ----------------------------------------------
+
+def _exp_moments(a, s0: float, s1: float):
+    """int_{s0}^{s1} exp(a s) ds and int_{s0}^{s1} s exp(a s) ds for complex a != 0."""
+    e0, e1 = np.exp(a * s0), np.exp(a * s1)
+    return (e1 - e0) / a, (e1 * (s1 - 1 / a) - e0 * (s0 - 1 / a)) / a
+
+
+def _profile_integrals(kv, q: float, depth: float, s_h: float):
+    """int_0^h f cos(K s) cosh(q s) ds and int_0^h f' sin(K s) cosh(q s) ds for each K of
+    ``kv`` (complex), for the paddle profile f of hinge height ``s_h`` (-inf: a piston,
+    f = 1; else (s - s_h)/(h - s_h) above max(s_h, 0), 0 below), from the exponentials
+    cos(K s) cosh(q s) = sum exp((+-iK +- q) s)/4 (K = 0 with q = 0 not allowed)."""
+    kv = np.asarray(kv, complex)
+    s0 = 0.0 if math.isinf(s_h) else max(s_h, 0.0)
+    c0 = c1 = s0_sin = 0.0
+    for sigma in (1.0, -1.0):
+        for tau in (1.0, -1.0):
+            i0, i1 = _exp_moments(sigma * 1j * kv + tau * q, s0, depth)
+            c0, c1, s0_sin = c0 + 0.25 * i0, c1 + 0.25 * i1, s0_sin + sigma * i0 / 4j
+    if math.isinf(s_h):
+        return c0, np.zeros_like(c0)
+    arm = depth - s_h
+    return (c1 - s_h * c0) / arm, s0_sin / arm
+
 
 def bound_coefficient(k, depth: float):
     """Second-order bound (Stokes) harmonic per squared first-order amplitude [1/m]:
@@ -156,22 +182,26 @@ def bound_coefficient(k, depth: float):
 
 
 def second_order_solution(amplitude: complex, omega: float, depth: float, g: float = GRAVITY,
-                          modes: int = 200) -> dict:
-    """Second-order superharmonic piston solution of a regular wave of complex amplitude
-    ``amplitude`` [m] (module doc), with ``modes`` evanescent first-order modes (0: the
+                          modes: int = 200, hinge=None) -> dict:
+    """Second-order superharmonic solution of a regular wave of complex amplitude
+    ``amplitude`` [m] made by a piston (``hinge`` None) or a flap hinged ``hinge`` [m] above
+    the floor (module doc), with ``modes`` evanescent first-order modes (0: the
     progressive part alone). Returns the first-order modes ``K`` [1/m], ``P`` [m^2/s]
     (phi1 = Re(sum P cos(K s) exp(-K x) exp(i omega t))), displacement ``X1`` [m], the
     forced second-order pairs ``K2`` (K_j + K_l) and ``A2`` (phi2 = Re(sum A2 cos(K2 s)
     exp(-K2 x) exp(2i omega t))), the free wavenumber ``k2`` and the paddle motion ``X2``
-    [m] that leaves no free second harmonic; ``depth`` is the one used (deep water is
-    capped at 15/k, beyond the reach of the modes)."""
+    [m] that leaves no free second harmonic; ``depth`` is the one used and ``hinge`` the
+    hinge height above its floor (deep water is capped at 15/k, beyond the reach of the
+    modes, the hinge kept at its depth under the still-water level)."""
+    s_h = _hinge(depth, hinge)
     k = float(wavenumber(omega, depth, g))
     h = min(depth, 15.0 / k)
+    s_h -= depth - h
     w2 = omega * omega
     kk = np.concatenate([[1j * k], evanescent_wavenumbers(omega, h, modes, g)]) if modes else np.array([1j * k])
-    x1 = -1j * float(stroke_ratio(k * h)) * complex(amplitude)
+    x1 = -1j * complex(amplitude) / complex(_progressive_ratio(k, h, s_h))
     norm = (np.sin(2 * kk * h) + 2 * kk * h) / (4 * kk)
-    p = -1j * omega * x1 * (np.sin(kk * h) / kk) / (kk * norm)
+    p = -1j * omega * x1 * _profile_integrals(kk, 0.0, h, s_h)[0] / (kk * norm)
     c = np.cos(kk * h)
     u, w = -kk * p * c, -kk * p * np.sin(kk * h)  # velocities at z = 0
     # second-order free-surface forcing g phi_z + phi_tt = -(|grad phi|^2)_t + phi_t (g phi_z + phi_tt)_z / g
@@ -184,18 +214,23 @@ def second_order_solution(amplitude: complex, omega: float, depth: float, g: flo
     def on_free(kv):  # int_0^h cos(K s) cosh(k2 s) ds
         return (kv * np.sin(kv * h) * math.cosh(k2 * h) + k2 * np.cos(kv * h) * math.sinh(k2 * h)) / (kv * kv + k2 * k2)
 
-    # paddle: phi2_x(0, s) = X2_t - X1 phi1_xx(0, s); the forced potentials take their share
-    rest = -0.5 * x1 * np.sum(kk * kk * p * on_free(kk)) + np.sum(kp * forced * on_free(kp))
-    x2 = complex(-rest / (2j * omega * math.sinh(k2 * h) / k2))
-    return {"K": kk, "P": p, "X1": x1, "K2": kp.ravel(), "A2": forced.ravel(), "k2": k2, "X2": x2, "depth": h}
+    # paddle: phi2_x(0, s) = X2_t f - X1 f phi1_xx(0, s) + X1 f' phi1_z(0, s); the forced
+    # potentials take their share
+    f_cos, df_sin = _profile_integrals(kk, k2, h, s_h)
+    rest = (-0.5 * x1 * np.sum(kk * kk * p * f_cos) - 0.5 * x1 * np.sum(kk * p * df_sin)
+            + np.sum(kp * forced * on_free(kp)))
+    x2 = complex(-rest / (2j * omega * complex(_profile_integrals(np.zeros(1), k2, h, s_h)[0][0])))
+    return {"K": kk, "P": p, "X1": x1, "K2": kp.ravel(), "A2": forced.ravel(), "k2": k2, "X2": x2, "depth": h,
+            "hinge": s_h}
 
 
 def second_order_stroke(amplitude: complex, omega: float, depth: float, g: float = GRAVITY,
-                        modes: int = 200) -> complex:
-    """Complex second-order piston displacement X2 [m] (of exp(2i omega t)) that cancels the
-    spurious free second harmonic of a regular wave of complex amplitude ``amplitude`` [m]
-    (:func:`second_order_solution`)."""
-    return second_order_solution(amplitude, omega, depth, g, modes)["X2"]
+                        modes: int = 200, hinge=None) -> complex:
+    """Complex second-order displacement X2 [m] (of exp(2i omega t), at the still-water
+    level) of a piston (``hinge`` None) or a flap hinged ``hinge`` [m] above the floor that
+    cancels the spurious free second harmonic of a regular wave of complex amplitude
+    ``amplitude`` [m] (:func:`second_order_solution`)."""
+    return second_order_solution(amplitude, omega, depth, g, modes, hinge)["X2"]
 
 
 def check_breaking(height: float, k: float, depth: float, what: str = "waves.height") -> None:
