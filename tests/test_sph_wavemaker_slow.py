@@ -39,26 +39,27 @@ def harmonics(t, eta, omega: float):
     return complex(c[0], c[1]), complex(c[2], c[3])
 
 
-def test_second_order_piston_harmonics(one_thread):
-    """Second-order piston generation (Madsen 1971; Schaffer 1996): half a wavelength from
-    the paddle the first harmonic is the target H/2 and the second harmonic the Stokes
-    bound wave k a^2 cosh kh (2 + cosh 2kh)/(4 sinh^3 kh) of the measured first harmonic,
-    each within 5 %. At this kh a first-order paddle leaves a free second harmonic of 47 %
-    of the bound one, the progressive-mode X2 (no evanescent modes in the forcing) 34 %,
-    which beat with it along the flume."""
+@pytest.mark.parametrize("paddle", ["piston", "flap"])
+def test_second_order_harmonics(one_thread, paddle):
+    """Second-order generation (Madsen 1971; Schaffer 1996) by a piston and by a flap
+    hinged on the floor: half a wavelength from the paddle the first harmonic is the target
+    H/2 and the second harmonic the Stokes bound wave k a^2 cosh kh (2 + cosh 2kh)/(4
+    sinh^3 kh) of the measured first harmonic, each within 5 %. At this kh a first-order
+    piston leaves a free second harmonic of 47 % of the bound one, the progressive-mode X2
+    (no evanescent modes in the forcing) 34 %, which beat with it along the flume."""
     wave = RegularWave(H, T, depth=DEPTH)
     L = wave.length
     # a damping zone in front of an end wall (the run-up tongue of this wave on the 1:2
     # beach goes below the density bound at this dp)
     fl = flume(wave, 0.016, absorb=False, order=2, end="wall", toe=2.5 * L, probe_x=[0.5 * L],
-               settings=Settings(dim=2, integrator="verlet"))
+               settings=Settings(dim=2, integrator="verlet"), paddle=paddle)
     fl.damping.append(DampingZone((1.25 * L, 0, 0), (1, 0, 0), 1.25 * L, rate=10.0, factor=(1.0, 0.0, 1.0)))
     t_end = 10.4
     rec = fl.run(t_end, every=0.01)
     sel = rec["t"] >= t_end - 3 * T
     a1, a2 = harmonics(rec["t"][sel], rec["wg1"][sel], wave.omega)
     bound = abs(a1) ** 2 * float(bound_coefficient(wave.k, DEPTH))
-    print(f"\nsecond order, dp {fl.layout['dp']:.3f} m, x = L/2: a1 = {abs(a1):.5f} m (target {H / 2:.5f}), "
+    print(f"\nsecond order {paddle}, dp {fl.layout['dp']:.3f} m, x = L/2: a1 = {abs(a1):.5f} m (target {H / 2:.5f}), "
           f"a2 = {abs(a2):.5f} m (bound wave of a1 {bound:.5f}); a1/target {abs(a1) / (H / 2):.4f}, "
           f"a2/bound {abs(a2) / bound:.4f}")
     assert abs(a1) == pytest.approx(H / 2, rel=0.05)
