@@ -44,9 +44,11 @@ def test_second_order_harmonics(one_thread, paddle):
     """Second-order generation (Madsen 1971; Schaffer 1996) by a piston and by a flap
     hinged on the floor: half a wavelength from the paddle the first harmonic is the target
     H/2 and the second harmonic the Stokes bound wave k a^2 cosh kh (2 + cosh 2kh)/(4
-    sinh^3 kh) of the measured first harmonic, each within 5 %. At this kh a first-order
-    piston leaves a free second harmonic of 47 % of the bound one, the progressive-mode X2
-    (no evanescent modes in the forcing) 34 %, which beat with it along the flume."""
+    sinh^3 kh) of the measured first harmonic, each within 5 % (the flap: a1 0.965 of the
+    target, a2 1.036 of the bound wave). At this kh a first-order piston leaves a free
+    second harmonic of 47 % of the bound one, the progressive-mode X2 (no evanescent modes
+    in the forcing) 34 %, which beat with it along the flume; a first-order flap's second
+    harmonic at L/2 is 0.50 of the bound wave."""
     wave = RegularWave(H, T, depth=DEPTH)
     L = wave.length
     # a damping zone in front of an end wall (the run-up tongue of this wave on the 1:2
