@@ -136,7 +136,7 @@ def refresh_density(nl: NeighbourList, rho, cst, boundary_only=False) -> None:
             gather_density(nl.src, rho, k0, k1, cst, not nl.aliased, nl.rho, nl.p)
 
 
-# per-thread accumulator slots of a particle (one cache line)
+# columns of a particle in the per-slot accumulators (one cache line)
 _AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 
