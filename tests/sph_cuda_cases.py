@@ -167,7 +167,7 @@ def compare(build, steps) -> dict:
     n, ng, rotating = g.particles.n, len(g.group_ids) + 1, sum(bool(b.ang.any()) for b in bg)
     out.update(traffic=traffic, state_bytes=8 * 17 * n, groups=ng, bodies=len(bg), rotating=rotating,
                zones=sum(type(h).__name__ == "DampingZone" for h in g.hooks), pistons=len(pistons),
-               gauge_points=sum(len(y.gauge_z) for _, y in pistons if y.absorb or y.watch_breaking),
+               column_points=sum(len(y.gauge_z) for _, y in pistons if y.absorb or y.watch_breaking),
                symplectic=g.settings.integrator == "symplectic")
     return out
 

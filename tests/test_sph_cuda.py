@@ -84,9 +84,9 @@ def per_step_bytes(r) -> tuple[int, int]:
     rotating) or a piston's (6), per full step a damping zone (9 numbers) and a paddle's surface
     gauge column (absorption, breaking watch: 3 coordinates of each point up, 5 kernel sums of each point down)."""
     e = 2 if r["symplectic"] else 1
-    to_host = 8 * (e * (6 * r["groups"] + 4) + 4 + 4 + 5 * r["gauge_points"])
+    to_host = 8 * (e * (6 * r["groups"] + 4) + 4 + 4 + 5 * r["column_points"])
     to_device = 8 * (e * (6 * (r["bodies"] - r["rotating"] + r["pistons"]) + 21 * r["rotating"]) + 9 * r["zones"]
-                     + 3 * r["gauge_points"])
+                     + 3 * r["column_points"])
     return to_host, to_device
 
 
@@ -103,7 +103,7 @@ def test_cuda_step_copies_group_sums_not_particles(runs, case):
     expected = per_step_bytes(r)
     for to_host, to_device, _ in quiet[1:]:  # (the first step: a rotating body's ghosts, the gauge's still level)
         assert (to_host, to_device) == expected
-    gauge = 8 * 8 * r["gauge_points"]  # (a paddle gauge's column: 8 numbers a point)
+    gauge = 8 * 8 * r["column_points"]  # (a paddle gauge's column: 8 numbers a point)
     assert max(sum(step[:2]) for step in quiet[1:]) - gauge < 0.05 * r["state_bytes"]
     for to_host, to_device, _ in (step for step in r["traffic"] if step[2]):
         assert to_host > 0.5 * r["state_bytes"] and to_device > 0.5 * r["state_bytes"]
