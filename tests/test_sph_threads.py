@@ -92,7 +92,7 @@ def test_the_run_uses_its_count_and_gives_numba_back_its_own(monkeypatch):
     assert _column(numba.config.NUMBA_NUM_THREADS).threads == numba.config.NUMBA_NUM_THREADS
 
 
-@pytest.mark.parametrize("user, expected", [({}, ("ACTIVE", "1000")), ({"OMP_WAIT_POLICY": "PASSIVE"}, ("PASSIVE", "")),
+@pytest.mark.parametrize("user, expected", [({}, ("ACTIVE", "50000")), ({"OMP_WAIT_POLICY": "PASSIVE"}, ("PASSIVE", "")),
                                             ({"GOMP_SPINCOUNT": "5"}, ("", "5"))])
 def test_openmp_workers_spin_briefly_unless_the_user_says_otherwise(user, expected):
     """A small case's parallel regions are tens of microseconds apart: workers that sleep
@@ -133,7 +133,7 @@ def test_governor_keeps_every_thread_on_quiet_cores():
     pace = {1: 0.010, 2: 0.0055}  # two threads 1.8x faster
     g = _governed(pace, 2, 2000)
     wall = sum(k * pace[n] for n, k in g.steps.items())
-    assert g.settled == 2 and wall < 1.03 * 2000 * pace[2] and g.interval == g.LAST_PROBE
+    assert g.settled == 2 and wall < 1.03 * 2000 * pace[2] and g.interval > 4 * g.FIRST_PROBE  # trials back off
 
 
 def test_governor_falls_back_when_a_core_is_taken():

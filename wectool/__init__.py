@@ -12,7 +12,7 @@ import os
 
 # idle OpenMP workers spin briefly, then sleep (before numba's layer loads; see wectool.sph.threads)
 if "OMP_WAIT_POLICY" not in os.environ and "GOMP_SPINCOUNT" not in os.environ:
-    os.environ["OMP_WAIT_POLICY"], os.environ["GOMP_SPINCOUNT"] = "ACTIVE", "1000"
+    os.environ["OMP_WAIT_POLICY"], os.environ["GOMP_SPINCOUNT"] = "ACTIVE", "50000"
 
 from wectool.domain.control import PIController
 from wectool.domain.device import Device, Hydrostatics, wavebot

@@ -12,17 +12,21 @@ numbers depend on its slots, never on how many threads execute them.
 
 That frees the **live** thread count: a :class:`Governor` runs each step on a divisor of
 the slots and picks the divisor by measured wall time per step. It measures windows of
-about ``WINDOW`` s, tries a neighbouring count for one window every so often (the interval
-doubles while the trials lose, up to ``LAST_PROBE`` windows) and keeps the faster. On
+about ``WINDOW`` s, tries a neighbouring count for a shorter window every so often (after
+the first window, then at an interval that doubles while the trials lose, up to
+``LAST_PROBE`` windows) and keeps the faster. On
 quiet cores it keeps them all; when another process takes a core, a thread that waits for
 the one sharing a core makes every parallel region slower than one thread, and the
 governor falls back to fewer threads. An explicit count (option or environment) fixes the
 live count as well.
 
-Importing ``wectool`` sets ``OMP_WAIT_POLICY=ACTIVE`` with ``GOMP_SPINCOUNT=1000`` for this
+Importing ``wectool`` sets ``OMP_WAIT_POLICY=ACTIVE`` with ``GOMP_SPINCOUNT=50000`` for this
 process unless the user set either (before any parallel kernel loads numba's OpenMP
-layer): an idle worker spins about ten microseconds for the next parallel region, which a
-small case's many short regions need, and then sleeps, giving its core back.
+layer): an idle worker spins a fraction of a millisecond for the next parallel region, so
+that the Python between a step's kernels does not cost a wake-up per region (a small r-z
+case's step is 1.4x faster on two threads than with 1000 spins), and then sleeps, giving
+its core back; a core taken by another process makes the spinning threads slow, and the
+governor then runs on fewer.
 """
 
 from __future__ import annotations
@@ -77,9 +81,9 @@ class Governor:
     """The live thread count of a run: a divisor of ``slots``, chosen by measured wall time
     per step when ``adaptive`` (see the module); ``clock`` [s] is time.perf_counter."""
 
-    WINDOW = 0.1  # wall time of a measurement window [s]
+    WINDOW = 0.1  # wall time of a measurement window [s] (a trial's: a quarter of it)
     MIN_STEPS = 2  # steps of a window, at least
-    FIRST_PROBE, LAST_PROBE = 4, 64  # windows between trials of another count
+    FIRST_PROBE, LAST_PROBE = 4, 128  # windows between trials of another count (the first: 1)
     MARGIN = 0.05  # a trial count must be this much faster (fraction of the step time)
 
     def __init__(self, slots: int, adaptive: bool = True, clock=time.perf_counter):
@@ -87,7 +91,7 @@ class Governor:
         self.candidates = [d for d in range(slots, 0, -1) if slots % d == 0]
         self.adaptive = adaptive and len(self.candidates) > 1
         self.settled = self.threads = slots  # the kept count, and the count of this window
-        self.interval = self.wait = self.FIRST_PROBE
+        self.interval, self.wait = self.FIRST_PROBE, 1
         self.pace = {}  # count -> wall time per step of its last window [s]
         self.steps = dict.fromkeys(self.candidates, 0)  # steps run at each count
         self.switches = 0
@@ -104,11 +108,12 @@ class Governor:
         self.steps[self.threads] += 1
         self._n += 1
         elapsed = self._clock() - self._t0
-        if not self.adaptive or self._n < self.MIN_STEPS or elapsed < self.WINDOW:
+        trial = self.threads != self.settled
+        if not self.adaptive or self._n < self.MIN_STEPS or elapsed < (0.25 if trial else 1.0) * self.WINDOW:
             return
         self.pace[self.threads] = elapsed / self._n
         self._t0, self._n = None, 0
-        if self.threads != self.settled:  # a trial window ended: keep the faster
+        if trial:  # a trial window ended: keep the faster
             if self.pace[self.threads] < (1.0 - self.MARGIN) * self.pace[self.settled]:
                 self.settled, self.interval = self.threads, self.FIRST_PROBE
                 self.switches += 1
