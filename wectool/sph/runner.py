@@ -227,9 +227,11 @@ class Simulation:
         corrector's evaluation (``corrector``) keeps the predictor's mDBC boundary densities
         (advanced by their continuity rate) unless ``settings.mdbc_corrector``. With
         shifting, the evaluation whose view the step's shift reads (the corrector's, or
-        the Verlet step's) also gives the concentration gradient (shift_grad, shift_divr)."""
+        the Verlet step's), and any while none is held for the current particles, also
+        gives the concentration gradient (shift_grad, shift_divr)."""
         s = self.settings
-        gradient = s.shifting > 0.0 and (corrector or not isinstance(self.integrator, Symplectic))
+        gradient = s.shifting > 0.0 and (corrector or not isinstance(self.integrator, Symplectic)
+                                         or self.shift_divr.shape[0] != self.particles.n - self.particles.nb)
         self.PAIR_LOOPS[s.backend](self, s.boundary == "mdbc" and (s.mdbc_corrector or not corrector), gradient)
         self.evaluations += 1
 

@@ -101,5 +101,8 @@ def shift_particles(sim, dt: float) -> float:
     gradient of its last force evaluation (``sim.shift_grad``, ``sim.shift_divr``, see the
     module); returns the largest shift [m]."""
     p, s = sim.particles, sim.settings
+    if sim.shift_divr.shape[0] != p.n - p.nb:
+        raise RuntimeError(f"shifting: the concentration gradient holds {sim.shift_divr.shape[0]} fluid particles, "
+                           f"the state {p.n - p.nb}: evaluate the forces (with shifting on) before shifting")
     return apply_shift(p.pos, p.vel, p.nb, sim.shift_grad, sim.shift_divr, s.shifting * s.h * dt,
                        free_surface_div(s.dim, round(s.h / s.dp, 6)))
