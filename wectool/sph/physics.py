@@ -92,10 +92,13 @@ def constants(s: Settings, c0: float) -> np.ndarray:
     return c
 
 
+UNWEIGHTED = np.empty(0)  # the weights of group_sums that weigh every particle by 1
+
+
 @njit(cache=True)
 def group_sums(group, ace, nb, groups, weights):
     """(3, groups) sums of ace over the boundary particles 0..nb-1 by their group id, each
-    weighed by weights[i] (an empty ``weights``: by 1), added in particle order."""
+    weighed by weights[i] (``UNWEIGHTED``: by 1), added in particle order."""
     out = np.zeros((3, groups))
     weighed = weights.shape[0] > 0
     for i in range(nb):

@@ -33,7 +33,7 @@ from wectool.sph.neighbours import CellGrid, Symmetry, build, sort_particles
 from wectool.sph.output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
 from wectool.sph.pairlist import drift, pair_lists, target_slots
 from wectool.sph.particles import append_copies, take_columns
-from wectool.sph.physics import RMIN, constants, group_sums, interact, pressure, refresh_density
+from wectool.sph.physics import RMIN, UNWEIGHTED, constants, group_sums, interact, pressure, refresh_density
 from wectool.sph.ringexchange import exchange_ring_mass
 from wectool.sph.ringsplit import split_heavy_rings
 from wectool.sph.settings import Settings
@@ -89,7 +89,6 @@ class Simulation:
         self.viscmax, self.nfluid = np.zeros(n), np.ones(n, np.int64)
         self.shift_grad, self.shift_divr = np.zeros((3, 0)), np.zeros(0)  # see shifting
         self._slot_sums, self._slot_gradients = np.empty((0, 0, 8)), np.empty((0, 0, 4))  # see physics.interact
-        self._unweighted = np.empty(0)  # (group_sums)
         m = n if s.axisymmetric else 0
         self.ring_rate, self.ring_momentum = np.zeros(m), np.zeros((3, m))  # see ringexchange
         self.gravity = np.array([0.0, 0.0, -s.gravity])
@@ -305,7 +304,7 @@ class Simulation:
             f = group_sums(p.group, self.ace, p.nb, ng, m)
             f[0] = 0.0
             return {name: f[:, k] for name, k in self.group_ids.items()}
-        f = group_sums(p.group, self.ace, p.nb, ng, self._unweighted)
+        f = group_sums(p.group, self.ace, p.nb, ng, UNWEIGHTED)
         return {name: p.mass * f[:, k] for name, k in self.group_ids.items()}
 
     def _run_hooks(self, t: float, dt: float) -> None:
@@ -465,7 +464,7 @@ class Simulation:
 
     # -- checkpoints (wectool.sph.checkpoint) --------------------------------------------
 
-    SCRATCH = ("_slot_sums", "_slot_gradients", "_unweighted")  # evaluation scratch: not checkpointed
+    SCRATCH = ("_slot_sums", "_slot_gradients")  # evaluation scratch: not checkpointed
     VIEW_STRUCTURE = ("src", "flip", "shift", "start", "slots")  # rebuilt identically from the state
 
     def state(self) -> dict:
