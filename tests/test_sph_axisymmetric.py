@@ -430,6 +430,16 @@ def _late_amplitude(t, x):
     return abs(harmonic_fit(t[late], x[late], 0.6))
 
 
+def _force_damping(t, z, force):
+    """Damping [N s/m] the fluid force carries at the 0.6 Hz forcing over the second half of
+    the record: -Im(F/z)/omega of the harmonic fits (F = -(K - omega^2 A) z - B dz/dt)."""
+    from wectool.domain.metrics import harmonic_fit
+
+    late, omega = t > t[-1] / 2, 2.0 * math.pi * 0.6
+    ratio = harmonic_fit(t[late], force[late] - force[late].mean(), 0.6) / harmonic_fit(t[late], z[late], 0.6)
+    return -ratio.imag / omega
+
+
 QUARTER_AT_6_DP = ("at 6 dp per float radius the r-z and 3D quarter-domain hulls make the same wave (|eta/z| within "
                    "1 % at r = 1.5-2 m) but their forces' damping differs by 11-16 %, and the coarse float is forced at "
                    "its resonance, where it heaves as 1/damping: the r-z float heaves 8-11 % more (134 vs 121 mm), "
@@ -470,11 +480,13 @@ def _quarter_reference(n: int) -> Path:
 
 STORED_3D = {  # (n_rz, n_3d): the reason a pair is below the target (xfail), or None
     (11, 11): None,
-    (12, 12): "at 0.0733 m the r-z heave is in a dip in dp (docs/axisymmetric.md), where its force carries more "
-              "damping than at the neighbouring dp: d1_z 0.964, d1_v 0.963, force -6.3 %",
-    (18, 12): "the r-z float at 0.0489 m against the 3D one at 0.0733 m, whose own convergence in dp is not "
-              "known (the stored 3D runs at 0.08 and 0.0733 m agree at d1_z 0.987): d1_z 0.978, d1_v 0.982, force "
-              "-2.2 %",
+    (15, 12): None,  # the corner 2.73 dp down, outside the band of lattice phase that adds damping
+    (12, 12): "at 0.0733 m the fluid's rows put the hull's wall-cone corner (z = -0.16 m, 2.18 dp down) 0.18 dp "
+              "below a row face, where the r-z float's force carries 10 % more damping (B 2117 against the 3D quarter's "
+              "1928 N s/m; moving the corner to 0.13 or 0.19 m gives 1918 and 1906; docs/axisymmetric.md), which the 3D "
+              "lattice averages around the circumference: d1_z 0.964, d1_v 0.963, force -6.3 %",
+    (18, 12): "at 0.0489 m the corner is 3.27 dp down, in the same band of lattice phase (B 2003 N s/m against the 3D "
+              "quarter's 1928): d1_z 0.978, d1_v 0.982, force -2.2 %",
 }
 
 
@@ -485,18 +497,19 @@ STORED_3D = {  # (n_rz, n_3d): the reason a pair is below the target (xfail), or
 def test_run_matches_stored_3d_quarter_domain(n_rz, n_3d):
     """The r-z float at dp 0.88/n_rz against the 3D quarter domain stored at 0.88/n_3d: heave
     z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half: at the same
-    dp (n_rz = n_3d), and (18, 12) the r-z float at dp 0.0489 m, where its heave
-    has converged (d1_z 0.996 against dp 0.0303 m), against the finer stored 3D run. The two
+    dp (n_rz = n_3d), and the r-z float at finer dp (n_rz 15, and 18: the quick preset's
+    0.0489 m) against the finer stored 3D run. The two
     stored 3D runs (n = 11 and 12) agree with each other at d1_z 0.987."""
     from wectool.domain.metrics import index_of_agreement
 
     ref = np.loadtxt(_quarter_reference(n_3d), delimiter=",").T
     rows, _ = _case130_series(_preset_settings(0.88 / n_rz), ref[0, -1])
     t = np.arange(0.5, ref[0, -1] - 0.1, 0.01)
-    (za, va, fa), (zb, vb, fb) = _on_grid(t, rows), _on_grid(t, ref)
+    (za, va, fa_t), (zb, vb, fb_t) = _on_grid(t, rows), _on_grid(t, ref)
     d1_z, d1_v = index_of_agreement(za, zb), index_of_agreement(va, vb)
-    fa, fb = (_late_amplitude(t, f) for f in (fa, fb))
+    fa, fb = (_late_amplitude(t, f) for f in (fa_t, fb_t))
+    damping = [_force_damping(t, z, f) for z, f in ((za, fa_t), (zb, fb_t))]
     print(f"r-z at {0.88 / n_rz:.4f} m vs the stored 3D quarter at {0.88 / n_3d:.4f} m: d1_z = {d1_z:.3f}, "
-          f"d1_v = {d1_v:.3f}, force {fa:.0f} vs {fb:.0f} N")
+          f"d1_v = {d1_v:.3f}, force {fa:.0f} vs {fb:.0f} N, damping {damping[0]:.0f} vs {damping[1]:.0f} N s/m")
     assert d1_z >= 0.98 and d1_v >= 0.98
     assert abs(fa / fb - 1.0) < 0.03
