@@ -356,11 +356,7 @@ def test_small_amplitude_against_linear_model(tmp_path):
 CASE130 = Path(__file__).resolve().parents[1] / "examples" / "case130_radiation.toml"
 
 
-def _quarter_settings(axi):
-    """The 3D quarter-domain Settings that match the axisymmetric ``axi``: the same dp, the
-    same h (h/dp 2.12: coefh*sqrt(2/3) in 3D), shifting and walls."""
-    return Settings(dim=3, dp=axi.dp, coefsound=10.0, coefh=axi.coefh * math.sqrt(2.0 / 3.0), h_water=DEPTH,
-                    shifting=axi.shifting, visco_bound=axi.visco_bound)
+_quarter_settings = rz_stiffness.quarter_settings
 
 
 def _case130_series(settings, duration, radii=(1.5, 2.0)):

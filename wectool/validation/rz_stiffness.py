@@ -13,7 +13,9 @@ sloshing mode, ~2 s), is compared with the exact hydrostatic rise of the hull
 
 (eta: the level's rise), rho*g*A_wp*dz*(1 + A_wp/(A_tank - A_wp)) for small dz. The
 pressure of the fluid rings within one smoothing length of the hull's wetted surface (and
-more than h below the level) is compared with rho*g*(eta - z). SI units.
+more than h below the level) is compared with rho*g*(eta - z). The same bench runs the 3D
+quarter tank (``dim=3``: x, y in [0, L] with mirrors on all four sides, the float a quarter
+body, h/dp 2.12 as in r-z) for comparison at coarse dp. SI units.
 """
 
 from __future__ import annotations
@@ -92,14 +94,25 @@ def _profile(offsets, ramp: float, hold: float):
     return z, v
 
 
+def quarter_settings(axisymmetric):
+    """The 3D quarter-tank Settings that match the r-z ``axisymmetric`` ones: the same dp,
+    h (h/dp 2.12: coefh*sqrt(2/3) in 3D), sound speed, shifting and walls."""
+    from wectool import sph
+
+    a = axisymmetric
+    return sph.Settings(dim=3, dp=a.dp, coefsound=a.coefsound, coefh=a.coefh * math.sqrt(2.0 / 3.0),
+                        h_water=a.h_water, shifting=a.shifting, visco_bound=a.visco_bound)
+
+
 def _force_series(dev, settings, offsets, ramp, hold, radius, depth):
-    """(t, heave force) after 1 s of settling, the float moved through ``offsets`` [m]; the
-    Simulation at the end and the load at rest."""
+    """(t, heave force of the whole float) after 1 s of settling, the float moved through
+    ``offsets`` [m]; the Simulation at the end and the load at rest."""
     from wectool.sph.bodies import RigidBody, hull_shape
     from wectool.tanks.presets import calm_tank
 
     z, v = _profile(offsets, ramp, hold)
-    body = RigidBody.from_device(dev, "body", dofs=("heave",), prescribed=(
+    share = 0.25 if settings.dim == 3 else 1.0  # the quarter tank holds a quarter of the float
+    body = RigidBody.from_device(dev, "body", dofs=("heave",), fraction=share, prescribed=(
         lambda t: np.array([0.0, 0.0, z(t)]), lambda t: np.array([0.0, 0.0, v(t)])))
     sim = calm_tank(settings, depth, radius, body_shape=hull_shape(dev.hull), body=body).simulation()
     sim.settle(1.0)
@@ -107,8 +120,8 @@ def _force_series(dev, settings, offsets, ramp, hold, radius, depth):
     while sim.t < len(offsets) * (ramp + hold):
         sim.step()
         ts.append(sim.t)
-        fs.append(sim.forces["body"][2])
-    return np.array(ts), np.array(fs), sim, sim.settled_forces["body"][2]
+        fs.append(sim.forces["body"][2] / share)
+    return np.array(ts), np.array(fs), sim, sim.settled_forces["body"][2] / share
 
 
 def _hold_means(t, f, n: int, ramp: float, hold: float) -> np.ndarray:
@@ -127,7 +140,7 @@ def hull_pressure_ratio(sim, dev, dz: float) -> float:
 
     s, p = sim.settings, sim.particles
     eta = float(sample(sim, [Probe("eta", "elevation", (RADIUS + 1.0, 0.0, 0.0))])["eta"][0])
-    x, z = p.pos[0, p.nb:], p.pos[2, p.nb:]
+    x, z = np.hypot(p.pos[0, p.nb:], p.pos[1, p.nb:]), p.pos[2, p.nb:]  # the radius (y = 0 in r-z)
     wall = dev.hull.radius_at(np.clip(z - dz, -dev.hull.draft, dev.hull.z_top))
     bottom = dz - dev.hull.draft
     near = (((z < bottom) & (z > bottom - s.h) & (x < wall))
@@ -160,20 +173,26 @@ class Stiffness:
 
 
 def measure(hull: str, dp: float, offsets=(-0.5,), ramp: float = 2.0, hold: float = 4.0,
-            radius: float = 3.6, depth: float = 1.5, shifting: bool = True) -> Stiffness:
+            radius: float = 3.6, depth: float = 1.5, shifting: bool = True, dim: int = 2) -> Stiffness:
     """Quasi-static stiffness of hull ``hull`` (:data:`HULLS`) at ``dp`` [m] (rounded to
-    the waterline), heave ``offsets`` in units of dp, in a tank of ``radius`` and ``depth``
-    [m], particle shifting as the presets (or off): see the module doc."""
+    the waterline), heave ``offsets`` in units of dp, in an r-z tank of ``radius`` and
+    ``depth`` [m] (``dim=3``: the 3D quarter tank of half-width ``radius``), particle
+    shifting as the presets (or off): see the module doc."""
+    if dim not in (2, 3):
+        raise ValueError(f"dim {dim!r}: 2 (the r-z tank) or 3 (the 3D quarter tank)")
     dev = hull_device(hull)
     s = axisymmetric_wavebot_settings(dp, depth)
     if not shifting:
         s.shifting = 0.0
+    if dim == 3:
+        s = quarter_settings(s)
     dzs = np.array([o * s.dp for o in offsets])
     t, moved, sim, rest = _force_series(dev, s, dzs, ramp, hold, radius, depth)
     t_held, held, _, _ = _force_series(dev, s, np.zeros_like(dzs), ramp, hold, radius, depth)
     held_t = np.interp(t, t_held, held)
     rise = _hold_means(t, moved - held_t, len(dzs), ramp, hold)
-    tank_area = math.pi * (round(radius / s.dp) * s.dp) ** 2
+    half_width = round(radius / s.dp) * s.dp
+    tank_area = (2.0 * half_width) ** 2 if dim == 3 else math.pi * half_width**2
     exact = np.array([hydrostatic_rise(dev.hull, dz, tank_area, s.rho0, s.gravity) for dz in dzs])
     buoyancy = s.rho0 * s.gravity * dev.hull.submerged_volume(0.0)
     z, _ = _profile(dzs, ramp, hold)
