@@ -477,6 +477,7 @@ def _quarter_reference(n: int) -> Path:
 STORED_3D = {  # (n_rz, n_3d): the reason a pair is below the target (xfail), or None
     (11, 11): None,
     (15, 12): None,  # the corner 2.73 dp down, outside the band of lattice phase that adds damping
+    (22, 12): None,  # the quick preset's 0.04 m: the corner on a row face (4.00 dp down)
     (12, 12): "at 0.0733 m the fluid's rows put the hull's wall-cone corner (z = -0.16 m, 2.18 dp down) 0.18 dp "
               "below a row face, where the r-z float's force carries 10 % more damping (B 2117 against the 3D quarter's "
               "1928 N s/m; moving the corner to 0.13 or 0.19 m gives 1918 and 1906; docs/axisymmetric.md), which the 3D "
@@ -493,8 +494,8 @@ STORED_3D = {  # (n_rz, n_3d): the reason a pair is below the target (xfail), or
 def test_run_matches_stored_3d_quarter_domain(n_rz, n_3d):
     """The r-z float at dp 0.88/n_rz against the 3D quarter domain stored at 0.88/n_3d: heave
     z and v d1 >= 0.98 from 0.5 s, the force within 3 % over the second half: at the same
-    dp (n_rz = n_3d), and the r-z float at finer dp (n_rz 15, and 18: the quick preset's
-    0.0489 m) against the finer stored 3D run. The two
+    dp (n_rz = n_3d), and the r-z float at finer dp (n_rz 15, 18: the study's 0.0489 m,
+    22: the quick preset's 0.04 m) against the finer stored 3D run. The two
     stored 3D runs (n = 11 and 12) agree with each other at d1_z 0.987."""
     from wectool.domain.metrics import index_of_agreement
 
