@@ -12,7 +12,7 @@
     -> <out>/report.md with PNG figures, and the data files beside it.
 
 The [study] table of the scene (all optional): radiation = scene file of the SPH radiation
-run (relative to the scene) ["case130_radiation.toml"], sph_dp [m] [0.05], sph_duration
+run (relative to the scene) ["case130_radiation.toml"], sph_dp [m] [0.052], sph_duration
 [s] [12.0], gains = [nk, nb] [[81, 81]], sweep = {radius = [...], wall_draft = [...], ...}
 (hull parameters of wectool.hybrid.design), sweep_n_freq [20], sweep_panel_size [0.1 m],
 executor ["process"], workers, bem_panel_sizes (speed-accuracy chart) [[0.15, 0.1, 0.05]].
@@ -37,7 +37,7 @@ KEYS = ("radiation", "sph_dp", "sph_duration", "gains", "sweep", "sweep_n_freq",
 @dataclass
 class StudyOptions:
     radiation: Path
-    sph_dp: float = 0.05
+    sph_dp: float = 0.052  # WaveBot in r-z: 0.0518 m, the wall-cone corner off the lattice phase that adds damping
     sph_duration: float = 12.0
     gains: tuple = (81, 81)
     sweep: dict = field(default_factory=lambda: {"radius": [0.7, 0.88, 1.05], "wall_draft": [0.1, 0.16, 0.25]})
