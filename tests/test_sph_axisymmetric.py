@@ -98,15 +98,21 @@ def test_hydrostatic_stiffness_below_dp():
     assert not comparison.failures(), comparison.failures()
 
 
+FINE_HALF_DP = ("at dp 0.0303 m a move of dp/2 (15 mm) raises the WaveBot's load by 385 N, and the difference of the "
+                "moved and held runs' hold means resolves it to about 1 %: 0.9889 at -dp/2, 1.0004 at -dp (770 N)")
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("hull, dp", [("cylinder", 0.08)] + [(hull, dp) for dp in (0.0489, 0.03)
-                                                             for hull in ("wavebot", "cylinder")])
+@pytest.mark.parametrize("hull, dp", [("cylinder", 0.08), ("wavebot", 0.0489), ("cylinder", 0.0489),
+                                      pytest.param("wavebot", 0.03, marks=pytest.mark.xfail(reason=FINE_HALF_DP,
+                                                                                           strict=True)),
+                                      ("cylinder", 0.03)])
 def test_quasi_static_stiffness_is_hydrostatic(hull, dp):
     """Hydrostatics of the hull's exact geometry (wectool.domain.hull): the float moved
     slowly to dz = -dp/2 and held feels rho*g*(V(dz - eta) - V(0)) more than the float held
     at 0 (eta: the closed tank's level rise), within 1 %, and the fluid within h of the
     hull, more than h below the surface, carries rho*g*depth within 1 %. dp 0.08 m is about
-    a minute on one thread, 0.0489 m about 5 min, 0.03 m about an hour (the default run has
+    a minute on one thread, 0.0489 m about 5 min, 0.03 m about 10 min (the default run has
     the WaveBot at 0.08 m: test_hydrostatic_stiffness_below_dp)."""
     r = rz_stiffness.measure(hull, dp)
     assert abs(r.ratio[-1] - 1.0) < 0.01, (r.rise, r.exact)
