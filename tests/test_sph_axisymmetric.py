@@ -349,8 +349,8 @@ def test_small_amplitude_against_linear_model(tmp_path):
     """Case130 scaled down to 100 N: heave against the Cummins model with BEM coefficients,
     d1 >= 0.95 (the linear regime, where viscosity is negligible). The heave (0.014 m) is
     below dp, where a lattice stiff below dp shows (see test_hydrostatic_stiffness_below_dp).
-    At dp 0.05 -> 0.0489 m with the presets' free-slip walls the run gives d1_z 0.951 (heave
-    14.0 mm against 14.4 mm linear), so the bound is tight: the Stokes layer of viscous walls
+    At dp 0.05 -> 0.0489 m with the presets' free-slip walls the run gives d1_z 0.950 (heave
+    13.8 mm against 14.4 mm linear), so the bound is tight: the Stokes layer of viscous walls
     (visco_bound 1) damps the float to 13.5 mm, d1_z 0.918, and fails it."""
     s = _scene_run(tmp_path, "small", force={"amplitude": 100.0}, sph={"dp": 0.05})
     d1 = s["attrs"]["d1_z"]
