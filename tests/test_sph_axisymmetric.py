@@ -362,9 +362,6 @@ def test_small_amplitude_against_linear_model(tmp_path):
 CASE130 = Path(__file__).resolve().parents[1] / "examples" / "case130_radiation.toml"
 
 
-_quarter_settings = rz_stiffness.quarter_settings
-
-
 def _case130_series(settings, duration, radii=(1.5, 2.0)):
     """Case130 in the quarter-domain tests' tank (14.4 m across, 2.4 m of side damping, no
     bottom damping) run with ``settings``: settled 1 s, ballasted to the design draft as
@@ -414,7 +411,7 @@ def axi_and_3d():
     t = np.arange(0.5, duration - 0.1, 0.01)
     out = {}
     axi = _preset_settings(dp)
-    for name, s in (("axi", axi), ("3d", _quarter_settings(axi))):
+    for name, s in (("axi", axi), ("3d", rz_stiffness.quarter_settings(axi))):
         r, (rest, weight) = _case130_series(s, duration)
         out[name] = (t, *_on_grid(t, r))
         heave = _late_amplitude(r[0], r[1])
@@ -485,11 +482,11 @@ STORED_3D = {  # (n_rz, n_3d): the reason a pair is below the target (xfail), or
     (15, 12): None,  # the corner 2.73 dp down, outside the band of lattice phase that adds damping
     (22, 12): None,  # the quick preset's 0.04 m: the corner on a row face (4.00 dp down)
     (12, 12): "at 0.0733 m the fluid's rows put the hull's wall-cone corner (z = -0.16 m, 2.18 dp down) 0.18 dp "
-              "below a row face, where the r-z float's force carries 10 % more damping (B 2117 against the 3D quarter's "
-              "1928 N s/m; moving the corner to 0.13 or 0.19 m gives 1918 and 1906; docs/axisymmetric.md), which the 3D "
+              "below a row face, where the r-z float's force carries 10 % more damping (B 2120 against the 3D quarter's "
+              "1931 N s/m; moving the corner to 0.13 or 0.19 m gives 1918 and 1906; docs/axisymmetric.md), which the 3D "
               "lattice averages around the circumference: d1_z 0.964, d1_v 0.963, force -6.3 %",
-    (18, 12): "at 0.0489 m the corner is 3.27 dp down, in the same band of lattice phase (B 2003 N s/m against the 3D "
-              "quarter's 1928): d1_z 0.978, d1_v 0.982, force -2.2 %",
+    (18, 12): "at 0.0489 m the corner is 3.27 dp down, in the same band of lattice phase (B 1988 N s/m against the 3D "
+              "quarter's 1931): d1_z 0.978, d1_v 0.982, force -2.2 %",
 }
 
 
