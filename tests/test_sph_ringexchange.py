@@ -16,11 +16,11 @@ from wectool.sph.settings import Settings
 DP = 0.05
 
 
-def _block(r0_of, vel=None, ring_diffusion=1e-3):
-    """Still water in r in [0, 1] m, z in [-0.6, 0]: a run whose ring radii are r0_of(pos)."""
+def _block(r0_of, vel=None, ring_diffusion=1e-3, radius=1.0):
+    """Still water in r in [0, radius] m, z in [-0.6, 0]: a run whose ring radii are r0_of(pos)."""
     s = Settings(dim=2, dp=DP, axisymmetric=True, coefsound=10.0, coefh=1.0, h_water=0.6,
                  ring_diffusion=ring_diffusion)
-    pts = lattice((0.0, 0.0, -0.6), (1.0, 0.0, 0.0), DP, 2)
+    pts = lattice((0.0, 0.0, -0.6), (radius, 0.0, 0.0), DP, 2)
     case = Case(dim=2, dp=DP)
     case.add_fluid(pts, velocity=vel(pts) if vel is not None else None)
     sim = Simulation(case, s)
@@ -45,6 +45,23 @@ def test_mass_and_vertical_momentum_are_conserved():
     assert p.r0.sum() == pytest.approx(mass0, rel=1e-13)
     assert (p.r0 * p.vel[2]).sum() == pytest.approx(mom0, abs=1e-13 * np.abs(p.r0 * p.vel[2]).sum())
     assert np.std((p.r0 / r)[near]) < 2 / 3 * spread0
+
+
+def test_no_trades_beyond_the_reach():
+    """On a block out to r = 3 m (REACH*h = 2.24 m at h = 0.071 m) with random weights: the
+    total ring mass is conserved to round-off across the reach (a pair is cut whole, by its
+    mean radius), the rings beyond it keep their weights, and those inside it still trade."""
+    from wectool.sph.ringexchange import REACH
+
+    rng = np.random.default_rng(3)
+    sim = _block(lambda pos: pos[0] * rng.uniform(0.5, 3.0, pos.shape[1]), ring_diffusion=5e-3, radius=3.0)
+    p, h = sim.particles, sim.settings.h
+    mass0, r0_before = p.r0.sum(), p.r0.copy()
+    exchange_ring_mass(sim)
+    assert p.r0.sum() == pytest.approx(mass0, rel=1e-13)
+    beyond, inside = p.pos[0] > REACH * h + h, p.pos[0] < REACH * h - h
+    assert np.array_equal(p.r0[beyond], r0_before[beyond])
+    assert np.all(p.r0[inside] != r0_before[inside])
 
 
 def test_rate_is_the_laplacian_of_the_ring_weight():

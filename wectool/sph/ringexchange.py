@@ -22,7 +22,11 @@ antisymmetric in (a, b) (r = max(r, r_min), the real particles' radii also for m
 images); it is r*D*laplacian(w) to first order (Brookshaw's SPH Laplacian). The
 diffusivity D_ab = ring_diffusion*h*c0*min(1, (h/r_ab)^2), r_ab the pair's mean radius,
 acts where rings become heavy, within a few h of the axis, and vanishes as h -> 0 like
-the delta-SPH density diffusion it resembles. Mass traded carries its donor's velocity
+the delta-SPH density diffusion it resembles. Pairs whose mean radius exceeds
+``REACH``*h (where D has fallen to 1e-3 of its value at the axis) trade nothing, and a
+target beyond ``REACH``*h + 2h skips its list: far from the axis a ring's w differs from 1
+by its radial excursion over its radius, and the pair loop over the whole tank cost the
+r-z step about a sixth of its time for trades a thousand times weaker there. Mass traded carries its donor's velocity
 (the receiver's velocity relaxes towards it), so the vertical momentum sum(M*w_z) is
 conserved too; the density and hence the pressure are unchanged: what moves is volume
 between neighbours, which the particles then re-space around.
@@ -39,6 +43,8 @@ from wectool.sph.kernels import wendland_f
 from wectool.sph.pairlist import sum_slots
 from wectool.sph.physics import FK
 
+REACH = 1.0 / math.sqrt(1e-3)  # [h] the mean pair radius beyond which pairs trade nothing
+
 
 @njit(cache=True, parallel=True)
 def ring_exchange_rates(vel, r0, nb, n, npos, src, fluid_halos, off, idx, h, fk, dp2, r_min, diffusivity,
@@ -48,8 +54,10 @@ def ring_exchange_rates(vel, r0, nb, n, npos, src, fluid_halos, off, idx, h, fk,
     interaction lists as in :func:`physics.interact` (the view's first n entries are the
     real particles; a real fluid pair b > a both ways, a fluid halo one-sided: its real
     particle sees a's image itself); diffusivity = ring_diffusion*h*c0 [m^2/s]; ``bounds``
-    the runs of targets of the per-slot sums (:func:`pairlist.target_slots`)."""
+    the runs of targets of the per-slot sums (:func:`pairlist.target_slots`); no trades
+    between pairs of mean radius beyond REACH*h."""
     h2x4, invh = 4.0 * h * h, 1.0 / h
+    reach = REACH * h
     slots = bounds.shape[0] - 1
     acc = np.zeros((slots, n - nb, 3))
     for slot in prange(slots):  # fixed runs of targets (pairlist.target_slots)
@@ -57,6 +65,8 @@ def ring_exchange_rates(vel, r0, nb, n, npos, src, fluid_halos, off, idx, h, fk,
         for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
             xi, yi, zi = npos[0, i], npos[1, i], npos[2, i]
             ri = max(xi, r_min)
+            if ri > reach + 2.0 * h:  # every partner's mean radius is beyond the reach
+                continue
             wi = r0[i] / ri
             ar = du = dw = 0.0
             for e in range(off[i - nb], off[i - nb + 1]):
@@ -71,6 +81,8 @@ def ring_exchange_rates(vel, r0, nb, n, npos, src, fluid_halos, off, idx, h, fk,
                 k = src[j]
                 rk = max(npos[0, k], r_min)
                 mean_r = max(0.5 * (ri + rk), h)
+                if mean_r > reach:
+                    continue
                 q = diffusivity * (h / mean_r) ** 2 * dp2 * (ri + rk) \
                     * -wendland_f(math.sqrt(r2) * invh, fk) * (r0[k] / rk - wi)
                 d = k if q > 0.0 else i  # the donor: the mass carries its velocity
