@@ -68,6 +68,29 @@ def test_axis_stays_at_rest(still_run):
     assert everywhere.max() < limit, f"fluid speed {everywhere.max():.4f} m/s >= {limit:.4f}"
 
 
+LATTICE_SHEAR = ("the fluid lattice's rows 3-4 dp above the bed start sliding radially in opposite directions "
+                 "about 1.3 s after the settling (e-folding 0.24 s, the same in the planar 2D tank; viscosity slows "
+                 "it, no density diffusion speeds it up); the flow saturates at 0.045-0.05 m/s and turns up at the "
+                 "axis, 1.2-1.3 % of sqrt(g*h)")
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason=LATTICE_SHEAR, strict=True)
+def test_axis_stays_at_rest_for_five_seconds():
+    """The still tank of test_axis_stays_at_rest, 5 s after its settling: the near-axis
+    fluid stays below 1 % of sqrt(g*h)."""
+    _, sim = _fixed_float()
+    sim.settle(0.5)
+    p, near_axis = sim.particles, 0.0
+    while sim.t < 5.0:
+        sim.step()
+        if sim.steps % 20 == 0:
+            speed = np.sqrt((p.vel[:, p.nb:] ** 2).sum(axis=0))
+            near_axis = max(near_axis, speed[p.pos[0, p.nb:] < 2 * sim.settings.h].max())
+    limit = 0.01 * math.sqrt(9.81 * DEPTH)
+    assert near_axis < limit, f"near-axis speed {near_axis:.4f} m/s >= {limit:.4f}"
+
+
 def test_archimedes(still_run):
     """The ring-summed pressure force on the fixed float is its buoyancy rho*g*V (2.5 %)."""
     dev, sim, _, _, _, force = still_run
