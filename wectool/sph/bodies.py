@@ -407,20 +407,26 @@ class RigidBody:
                 self._saved = (self.X.copy(), self.V.copy(), self.R.copy(), self.W.copy())
                 a, al = self.accelerations(sim.t)
                 self.X = self.X + dt * self.V
-                self.R = rotation(dt * self.W) @ self.R
+                self.R = self._turned(dt * self.W, self.R)
                 self.V, self.W = self.V + dt * a, self.W + dt * al
             elif self._saved is not None:  # symplectic corrector with the mid-step load
                 x0, v0, r0, w0 = self._saved
                 a, al = self.accelerations(t - 0.5 * dt)
                 v1, w1 = v0 + dt * a, w0 + dt * al
                 self.X = x0 + 0.5 * dt * (v0 + v1)
-                self.R = rotation(0.5 * dt * (w0 + w1)) @ r0
+                self.R = self._turned(0.5 * dt * (w0 + w1), r0)
                 self.V, self.W, self._saved = v1, w1, None
             else:  # Verlet: semi-implicit Euler with the load at t^n
                 a, al = self.accelerations(t - dt)
                 self.V, self.W = self.V + dt * a, self.W + dt * al
                 self.X = self.X + dt * self.V
-                self.R = rotation(dt * self.W) @ self.R
+                self.R = self._turned(dt * self.W, self.R)
+
+    @staticmethod
+    def _turned(theta, r):
+        """r turned by the rotation vector theta [rad] (r itself when theta is zero: a body
+        that does not turn skips the matrix algebra every step)."""
+        return rotation(theta) @ r if theta.any() else r
 
     def _check_inside(self, sim) -> None:
         """The body's box (its particles' extent about the CoG at the start, or the sphere
