@@ -15,6 +15,12 @@ KEY=VALUE`` sets a variable in the measured processes (e.g. NUMBA_THREADING_LAYE
 
     python benchmarks/sph_threads.py            # 3D: 200 steps, r-z: 6000 steps
     python benchmarks/sph_threads.py --quick    # 3D: 40 steps, r-z: 800 steps; about a minute
+    python benchmarks/sph_threads.py --repeat 3 # each pair of runs three times, interleaved
+
+On a machine shared with other work a single run's time moves by 10 % and more from one
+run to the next; ``--repeat N`` runs the one-thread and the default run of each load N
+times, alternating, and takes the median of each (the ratio is the medians' ratio; the
+spread, the largest over the smallest of each set, is printed with it).
 
 The governor's trials of another count take a larger share of a short run (a trial after
 4 windows of 0.1 s, then after 8, 16, ... 64 while trials lose): --quick shows a run's
@@ -31,6 +37,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import time
@@ -103,6 +110,7 @@ def main(argv=None) -> None:
     ap.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
                     help="environment of the measured processes")
     ap.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES)
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each setting, interleaved (median)")
     ap.add_argument("--worker", choices=CASES, help=argparse.SUPPRESS)
     ap.add_argument("--steps", type=int, default=None, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -112,23 +120,30 @@ def main(argv=None) -> None:
     env = dict(kv.split("=", 1) for kv in args.env)
     steps = {"3d_dambreak": 40 if args.quick else 200, "rz_case130": 800 if args.quick else 6000}
     lines, default = [], None
+    if args.repeat < 1:
+        raise SystemExit(f"--repeat {args.repeat}: must be at least 1")
     for case in args.cases:
-        ms = {}
+        runs = {}
         for load in ("quiet", "loaded"):
-            for one in (True, False):
-                proc = busy(args.pin) if load == "loaded" else None
-                try:
-                    r = measure(case, steps[case], one, env)
-                finally:
-                    if proc is not None:
-                        proc.kill()
-                        proc.wait()
-                key = "1" if one else "default"
-                ms[load, key] = r["ms"]
-                if not one:
-                    default = r["threads"]
-                print(f"{case:12s} {load:6s} {r['threads']} thread(s) ({r['why']}; {r['layer']}): {r['particles']} particles, "
-                      f"{r['ms']:.2f} ms/step; {r['live']}", flush=True)
+            for _ in range(args.repeat):
+                for one in (True, False):
+                    proc = busy(args.pin) if load == "loaded" else None
+                    try:
+                        r = measure(case, steps[case], one, env)
+                    finally:
+                        if proc is not None:
+                            proc.kill()
+                            proc.wait()
+                    runs.setdefault((load, "1" if one else "default"), []).append(r["ms"])
+                    if not one:
+                        default = r["threads"]
+                    print(f"{case:12s} {load:6s} {r['threads']} thread(s) ({r['why']}; {r['layer']}): "
+                          f"{r['particles']} particles, {r['ms']:.2f} ms/step; {r['live']}", flush=True)
+        ms = {key: statistics.median(v) for key, v in runs.items()}
+        if args.repeat > 1:
+            for (load, key), v in runs.items():
+                print(f"{case:12s} {load:6s} {key:7s}: median {ms[load, key]:.2f} ms/step of {len(v)}, "
+                      f"spread {max(v) / min(v):.2f}", flush=True)
         for (load, key), v in ms.items():
             lines.append(f"sph_threads_{case}_{load}_{key}: {v:.3f} ms")
         for load in ("quiet", "loaded"):
