@@ -144,6 +144,16 @@ def test_governor_falls_back_when_a_core_is_taken():
     assert g.settled == 1 and wall < 1.03 * 2000 * pace[1]  # the trials cost under 3 % of the run
 
 
+def test_governor_trials_of_long_steps_take_one_step():
+    """A 3D case whose step (0.16 s on one thread) is longer than a window, two threads
+    sharing a core with another process (0.34 s): over 200 steps the trials of two
+    threads cost under 4 % of the run (a trial of two such steps would cost 5.6 %)."""
+    pace = {1: 0.16, 2: 0.34}
+    g = _governed(pace, 2, 200)
+    wall = sum(k * pace[n] for n, k in g.steps.items())
+    assert g.settled == 1 and wall < 1.04 * 200 * pace[1], g.steps
+
+
 def test_governor_follows_the_load_and_steps_through_the_divisors():
     clock = FakeClock({1: 0.010, 2: 0.0056, 4: 0.0031, 8: 0.0020})
     clock.governor = g = threads.Governor(8, clock=clock)

@@ -12,7 +12,8 @@ numbers depend on its slots, never on how many threads execute them.
 
 That frees the **live** thread count: a :class:`Governor` runs each step on a divisor of
 the slots and picks the divisor by measured wall time per step. It measures windows of
-about ``WINDOW`` s, tries a neighbouring count for a shorter window every so often (after
+about ``WINDOW`` s (two steps at least), tries a neighbouring count for a quarter window (one
+step at least) every so often (after
 the first window, then at an interval that doubles while the trials lose, up to
 ``LAST_PROBE`` windows) and keeps the faster. On
 quiet cores it keeps them all; when another process takes a core, a thread that waits for
@@ -82,7 +83,7 @@ class Governor:
     per step when ``adaptive`` (see the module); ``clock`` [s] is time.perf_counter."""
 
     WINDOW = 0.1  # wall time of a measurement window [s] (a trial's: a quarter of it)
-    MIN_STEPS = 2  # steps of a window, at least
+    MIN_STEPS = 2  # steps of a window, at least (of a trial: 1, whose step may take seconds)
     FIRST_PROBE, LAST_PROBE = 4, 128  # windows between trials of another count (the first: 1)
     MARGIN = 0.05  # a trial count must be this much faster (fraction of the step time)
 
@@ -109,7 +110,8 @@ class Governor:
         self._n += 1
         elapsed = self._clock() - self._t0
         trial = self.threads != self.settled
-        if not self.adaptive or self._n < self.MIN_STEPS or elapsed < (0.25 if trial else 1.0) * self.WINDOW:
+        if not self.adaptive or self._n < (1 if trial else self.MIN_STEPS) \
+                or elapsed < (0.25 if trial else 1.0) * self.WINDOW:
             return
         self.pace[self.threads] = elapsed / self._n
         self._t0, self._n = None, 0
