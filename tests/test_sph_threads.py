@@ -207,3 +207,57 @@ def test_sums_do_not_depend_on_the_live_thread_count():
         runs.append((sim.particles.pos.copy(), sim.particles.rho.copy(), sim.ace.copy()))
     for a, b in zip(*runs):
         assert np.array_equal(a, b)
+
+
+def test_each_slot_clears_and_sums_only_the_rows_it_writes():
+    """The interactions with each slot's rows (pairlist.slot_rows) equal, bit for bit, those
+    with every row cleared and summed, on an r-z float (boundary and fluid halos across the
+    axis, shifting's gradient) and a 2D dam break, with the scratch filled with NaN first:
+    no slot writes a row it does not clear, and no untouched row is read."""
+    from wectool.sph.physics import interact
+
+    for sim in (_rz_float(), _dam_break()):
+        p, nl = sim.particles, sim.neighbours
+        assert nl.slots.shape[0] == 3
+        full = np.tile([0, p.nb, p.nb, p.n], (2, 1)).astype(np.int64)
+        outs = []
+        for rows in (nl.slot_rows, full):
+            acc, conc = np.full((2, p.n, 8), np.nan), np.full((2, p.n - p.nb, 4), np.nan)
+            out = [np.zeros_like(sim.ace), np.zeros(p.n), np.zeros(p.n), np.zeros(p.n, np.int64),
+                   np.zeros((3, p.n - p.nb)), np.zeros(p.n - p.nb)]
+            interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip, nl.shift,
+                     nl.fluid_halos, *nl.pairs, sim.cst, nl.slots, rows, acc, conc, *out[:4], True, *out[4:])
+            outs.append(out)
+        for a, b in zip(*outs):
+            assert np.all(np.isfinite(a)) and np.array_equal(a, b)
+        assert (nl.slot_rows[:, [1, 3]] - nl.slot_rows[:, [0, 2]]).sum() < 2 * p.n  # fewer rows than all
+
+
+def _rz_float():
+    """The r-z WaveBot held in a calm tank (dp 0.11 m, two slots), 20 steps on."""
+    import dataclasses
+
+    from wectool.domain.device import wavebot
+    from wectool.sph.bodies import RigidBody, hull_shape
+    from wectool.tanks.presets import calm_tank
+    from wectool.validation import rz_stiffness
+
+    s = dataclasses.replace(rz_stiffness.axisymmetric_wavebot_settings(0.11), threads=2)
+    dev = wavebot()
+    tank = calm_tank(s, 1.5, 3.6, body_shape=hull_shape(dev.hull), body=RigidBody.from_device(dev, "body", dofs=()))
+    sim = tank.simulation()
+    for _ in range(20):
+        sim.step()
+    return sim
+
+
+def _dam_break():
+    """A 2D dam break (dp 0.02 m, two slots, shifting), 20 steps on."""
+    s = sph.Settings(dim=2, dp=0.02, threads=2, shifting=0.01)
+    case = sph.Case(2, 0.02)
+    case.add_fluid(sph.fluid_fill(sph.Box((0, 0, 0), (0.3, 0, 0.4)), 0.02, 2), surface=0.4)
+    case.add_boundary("tank", *sph.tank_walls((0, 0, 0), (0.8, 0, 0.6), 0.02, 2, sph.layers_for(s.h, 0.02)))
+    sim = sph.Simulation(case, s)
+    for _ in range(20):
+        sim.step()
+    return sim

@@ -102,6 +102,7 @@ class NeighbourList:
     pairs: tuple = ()  # (off, idx): interaction list of the fluid targets (pairlist)
     ghost_pairs: tuple = ()  # (off, idx): ghost list of the boundary particles (mDBC)
     slots: np.ndarray = None  # the interaction list's runs of targets (pairlist.target_slots)
+    slot_rows: np.ndarray = None  # the rows each run writes (pairlist.slot_rows)
 
     @property
     def nb(self) -> int:

@@ -153,6 +153,38 @@ def target_slots(off, slots: int) -> np.ndarray:
 
 
 @njit(cache=True, parallel=True)
+def slot_rows(off, idx, bounds, src, nb, n):
+    """(slots, 4) int64: the rows [b0, b1) of the boundary and [f0, f1) of the fluid that
+    slot s of a pair-symmetric kernel over the interaction list (off, idx) can write
+    (its targets, the real particles of its boundary entries and halos, its real fluid
+    partners; a fluid halo's reaction goes to nobody): the kernel clears and the slot sum
+    reads those rows only. Of the 3D dam break's 136k particles a slot writes 45-62 %,
+    most of its tank walls being out of the fluid's reach."""
+    slots = bounds.shape[0] - 1
+    rows = np.empty((slots, 4), np.int64)
+    for s in prange(slots):
+        b0, b1 = nb, 0
+        f0, f1 = nb + bounds[s], nb + bounds[s + 1]
+        for e in range(off[bounds[s]], off[bounds[s + 1]]):
+            jj = idx[e]
+            k = jj if jj < n else src[jj]
+            if k < nb:
+                b0, b1 = min(b0, k), max(b1, k + 1)
+            elif jj < n:
+                f1 = max(f1, jj + 1)
+        if b1 <= b0:
+            b0 = b1 = 0
+        rows[s, 0], rows[s, 1], rows[s, 2], rows[s, 3] = b0, b1, f0, f1
+    return rows
+
+
+@njit(cache=True, inline="always")
+def writes(rows, t, i) -> bool:
+    """Slot t (:func:`slot_rows`) writes row i."""
+    return (rows[t, 0] <= i < rows[t, 1]) or (rows[t, 2] <= i < rows[t, 3])
+
+
+@njit(cache=True, parallel=True)
 def sum_slots(acc):
     """Per-slot accumulators acc (slots, n, c) of a pair-symmetric kernel over the
     interaction lists, summed over the slots in slot order: (n, c). The sums depend on the

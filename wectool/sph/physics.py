@@ -48,7 +48,7 @@ from numba import njit, prange
 
 from wectool.sph.kernels import alpha_d, gradient_constant, wendland_f
 from wectool.sph.neighbours import NeighbourList
-from wectool.sph.pairlist import sum_slots
+from wectool.sph.pairlist import writes
 from wectool.sph.pairs import (
     AD,
     ALPHA,
@@ -145,7 +145,7 @@ _AX, _AY, _AZ, _DR, _VM, _CNT = range(6)
 
 @njit(cache=True, parallel=True)
 def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, fluid_halos, off,
-             idx, cst, bounds, acc, conc, ace, drho, viscmax, nfluid, gradient, grad, divr):
+             idx, cst, bounds, rows, acc, conc, ace, drho, viscmax, nfluid, gradient, grad, divr):
     """One fused, pair-symmetric pass: continuity + delta-SPH + momentum + viscosity, and
     with ``gradient`` the particle concentration's gradient for the shifting.
 
@@ -161,7 +161,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     run of targets bounds[s] <= a - nb < bounds[s + 1] (:func:`pairlist.target_slots`),
     summed in slot order at the end: race-free, and the same sums on any number of threads.
     The accumulators are the caller's scratch: acc (slots, n, 8) and, with ``gradient``,
-    conc (slots, n - nb, 4), cleared here.
+    conc (slots, n - nb, 4); a slot clears, and the sums read, only the rows it writes
+    (``rows``, :func:`pairlist.slot_rows`).
 
     Axisymmetric runs (cst[AXI] = 1, :mod:`axisymmetric`): particle k weighs m*nw[k], its
     mass per unit meridian area, in the sums of its partners, and continuity takes the
@@ -189,9 +190,11 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     slots = bounds.shape[0] - 1
     for slot in prange(slots):  # fixed runs of targets: the sums do not depend on the threads
         mine, mine_c = acc[slot], conc[slot]
-        mine[:] = 0.0  # (each slot clears its own accumulators, in its own thread)
+        b0, b1, f0, f1 = rows[slot, 0], rows[slot, 1], rows[slot, 2], rows[slot, 3]
+        mine[b0:b1] = 0.0  # (each slot clears the rows it writes, in its own thread)
+        mine[f0:f1] = 0.0
         if gradient:
-            mine_c[:] = 0.0
+            mine_c[f0 - nb:f1 - nb] = 0.0
         for i in range(nb + bounds[slot], nb + bounds[slot + 1]):
             xi, yi, zi = pos[0, i], pos[1, i], pos[2, i]
             ui, vi, wi = vel[0, i], vel[1, i], vel[2, i]
@@ -284,6 +287,8 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
     for i in prange(n):
         ax = ay = az = dr = vmax = cnt = 0.0
         for t in range(acc.shape[0]):
+            if not writes(rows, t, i):
+                continue
             ax += acc[t, i, _AX]
             ay += acc[t, i, _AY]
             az += acc[t, i, _AZ]
@@ -295,8 +300,13 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
         viscmax[i] = vmax
         nfluid[i] = int(cnt)
     if gradient:
-        total = sum_slots(conc)
         for k in prange(n - nb):
-            for c in range(3):
-                grad[c, k] = total[k, c]
-            divr[k] = total[k, 3]
+            gx = gy = gz = dv = 0.0
+            for t in range(conc.shape[0]):
+                if rows[t, 2] <= nb + k < rows[t, 3]:
+                    gx += conc[t, k, 0]
+                    gy += conc[t, k, 1]
+                    gz += conc[t, k, 2]
+                    dv += conc[t, k, 3]
+            grad[0, k], grad[1, k], grad[2, k] = gx, gy, gz
+            divr[k] = dv

@@ -31,7 +31,7 @@ from wectool.sph.gpu.resident import Resident
 from wectool.sph.integrators import Symplectic, Verlet, cfl_dt, cfl_limit
 from wectool.sph.neighbours import CellGrid, Symmetry, build, sort_particles
 from wectool.sph.output import KINDS, SeriesWriter, sample, write_snapshot_h5, write_vtu
-from wectool.sph.pairlist import drift, pair_lists, target_slots
+from wectool.sph.pairlist import drift, pair_lists, slot_rows, target_slots
 from wectool.sph.particles import append_copies, take_columns
 from wectool.sph.physics import RMIN, UNWEIGHTED, constants, group_sums, interact, pressure, refresh_density
 from wectool.sph.ringexchange import exchange_ring_mass
@@ -209,6 +209,7 @@ class Simulation:
             nl.pairs, nl.ghost_pairs = pair_lists(nl, p.n, p.nb, 2.0 * s.h + self.skin,
                                                   self.built_ghosts if s.boundary == "mdbc" else None)
             nl.slots = target_slots(nl.pairs[0], self.governor.slots)
+            nl.slot_rows = slot_rows(*nl.pairs, nl.slots, nl.src, p.nb, p.n)
         if now is not None:
             p.pos[...] = take_columns(now, perm)
             nl.refresh(p)
@@ -256,7 +257,8 @@ class Simulation:
                          *nl.ghost_pairs, cst, self.settings.dim, p.rho)
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
-                 nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, self._slot_sums, self._slot_gradients, self.ace,
+                 nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, nl.slot_rows, self._slot_sums,
+                 self._slot_gradients, self.ace,
                  self.drho, self.viscmax, self.nfluid, gradient, self.shift_grad, self.shift_divr)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
@@ -465,7 +467,7 @@ class Simulation:
     # -- checkpoints (wectool.sph.checkpoint) --------------------------------------------
 
     SCRATCH = ("_slot_sums", "_slot_gradients")  # evaluation scratch: not checkpointed
-    VIEW_STRUCTURE = ("src", "flip", "shift", "start", "slots")  # rebuilt identically from the state
+    VIEW_STRUCTURE = ("src", "flip", "shift", "start", "slots", "slot_rows")  # rebuilt identically from the state
 
     def state(self) -> dict:
         """The dynamic state after a step: every set field of the particles, the run's
