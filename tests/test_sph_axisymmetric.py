@@ -44,12 +44,19 @@ def _fixed_float(dp=DP):
 @pytest.fixture(scope="module")
 def still_run():
     """A fixed WaveBot in the axisymmetric calm tank: 0.5 s settling, then 2 s recorded."""
+    return _still_record(2.0)
+
+
+def _still_record(duration):
+    """The fixed WaveBot of _fixed_float settled 0.5 s, then ``duration`` [s] recorded every 20
+    steps: (device, run, total ring mass before, near-axis (r < 2h) and whole-tank fluid
+    speed maxima [m/s], heave force [N])."""
     dev, sim = _fixed_float()
     mass0 = ring_masses(sim.particles).sum()
     sim.settle(0.5)
     p = sim.particles
     near_axis, everywhere, force = [], [], []
-    while sim.t < 2.0:
+    while sim.t < duration:
         sim.step()
         if sim.steps % 20 == 0:
             speed = np.sqrt((p.vel[:, p.nb:] ** 2).sum(axis=0))
@@ -79,14 +86,7 @@ LATTICE_SHEAR = ("the fluid lattice's rows 3-4 dp above the bed start sliding ra
 def test_axis_stays_at_rest_for_five_seconds():
     """The still tank of test_axis_stays_at_rest, 5 s after its settling: the near-axis
     fluid stays below 1 % of sqrt(g*h)."""
-    _, sim = _fixed_float()
-    sim.settle(0.5)
-    p, near_axis = sim.particles, 0.0
-    while sim.t < 5.0:
-        sim.step()
-        if sim.steps % 20 == 0:
-            speed = np.sqrt((p.vel[:, p.nb:] ** 2).sum(axis=0))
-            near_axis = max(near_axis, speed[p.pos[0, p.nb:] < 2 * sim.settings.h].max())
+    near_axis = _still_record(5.0)[3].max()
     limit = 0.01 * math.sqrt(9.81 * DEPTH)
     assert near_axis < limit, f"near-axis speed {near_axis:.4f} m/s >= {limit:.4f}"
 
