@@ -14,6 +14,15 @@ gives the cost per evaluation of one core.
     python benchmarks/sph.py            # 100k, 300k, 1M; DBC and mDBC; h/dp = 1.73 and WEC
     python benchmarks/sph.py --quick    # under a minute
     python benchmarks/sph.py --quick --threads 1
+    python benchmarks/sph.py --per-simulated-second 0.1 --threads 1
+
+``--per-simulated-second T`` instead runs the scene that DualSPHysics' CPU build was timed
+on beside this tool: the 3D dam break at dp 0.012 m (136,246 particles here, 46,200 fluid;
+DualSPHysics generates 68,885, 46,750 fluid, from its own XML case), DBC walls, Verlet,
+for T s of simulated time after the first step, and prints the wall time per simulated
+second. On the 2-core machine this project is developed on DualSPHysics took 1,806-1,811 s
+per simulated second on one thread and 903-933 s on two (its cubic-spline kernel; this tool
+uses the quintic Wendland).
 
 Last lines, ``name: value unit``:
 
@@ -25,6 +34,8 @@ Last lines, ``name: value unit``:
 - ``sph_memory_per_particle``: peak Python/numpy heap (tracemalloc) while a case is built and
   run, divided by its particles, the largest over the cases [B];
 - ``sph_threads``: numba threads used;
+- with ``--per-simulated-second``, only ``sph_3d_dambreak_dp0012_verlet_per_simulated_s``: wall
+  time per simulated second [s] (and its threads);
 - ``sph_3d_candidates_per_neighbour``: entries of the cell strips a target visits per
   neighbour within 2h (cells of size h, x-strips trimmed to the sphere's chord), from the
   cell geometry; the strips build the Verlet pair lists (:mod:`wectool.sph.pairlist`) the
@@ -134,15 +145,41 @@ def bench(build, n_target, coefh, boundary, steps, dim, integrator="symplectic")
                 t_sim=sim.t, mem=mem / n, nbr=nbr)
 
 
+def per_simulated_second(sim_time: float) -> None:
+    """The 3D dam break at dp 0.012 m, DBC, Verlet: wall time per simulated second over
+    ``sim_time`` [s] after the first step (numba compilation, first lists)."""
+    case, s, domain = dambreak3d(0.012, sph.DAMBREAK_COEFH, "dbc")
+    s.integrator = "verlet"
+    s.threads = numba.get_num_threads()
+    sim = sph.Simulation(case, s, domain=domain)
+    sim.step()
+    t0, wall0, steps0 = sim.t, time.perf_counter(), sim.steps
+    while sim.t - t0 < sim_time:
+        sim.step()
+    wall, simulated = time.perf_counter() - wall0, sim.t - t0
+    print(f"3D dam break dp 0.012 m, DBC, Verlet: {sim.particles.n} particles ({sim.particles.nf} fluid), "
+          f"{sim.steps - steps0} steps for {simulated:.4f} s in {wall:.1f} s on {s.threads} thread(s), "
+          f"load {os.getloadavg()[0]:.1f}")
+    print(f"sph_3d_dambreak_dp0012_verlet_per_simulated_s: {wall / simulated:.1f} s")
+    print(f"sph_threads: {s.threads} threads")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
     ap.add_argument("--steps", type=int, default=None, help="timed steps per case")
     ap.add_argument("--threads", type=int, default=None,
                     help="numba threads (default: all); 1 gives the cost of one core")
+    ap.add_argument("--per-simulated-second", type=float, default=None, metavar="T",
+                    help="the DualSPHysics comparison scene for T s of simulated time (see the module doc)")
     args = ap.parse_args(argv)
     if args.threads:
         numba.set_num_threads(args.threads)
+    if args.per_simulated_second is not None:
+        if not args.per_simulated_second > 0.0:
+            raise SystemExit(f"--per-simulated-second {args.per_simulated_second}: must be > 0")
+        per_simulated_second(args.per_simulated_second)
+        return 0
     if args.quick:
         plan = [(dambreak3d, 100_000, sph.DAMBREAK_COEFH, "dbc", 3),
                 (dambreak3d, 100_000, sph.DAMBREAK_COEFH, "mdbc", 3),
