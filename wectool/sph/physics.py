@@ -303,7 +303,7 @@ def interact(pos, vel, rho, nb, npos, nvel, nrho, npres, nw, src, flip, shift, f
         for k in prange(n - nb):
             gx = gy = gz = dv = 0.0
             for t in range(conc.shape[0]):
-                if rows[t, 2] <= nb + k < rows[t, 3]:
+                if writes(rows, t, nb + k):
                     gx += conc[t, k, 0]
                     gy += conc[t, k, 1]
                     gz += conc[t, k, 2]

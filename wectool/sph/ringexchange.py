@@ -25,11 +25,11 @@ acts where rings become heavy, within a few h of the axis, and vanishes as h -> 
 the delta-SPH density diffusion it resembles. Pairs whose mean radius exceeds
 ``REACH``*h (where D has fallen to 1e-3 of its value at the axis) trade nothing, and a
 target beyond ``REACH``*h + 2h skips its list: far from the axis a ring's w differs from 1
-by its radial excursion over its radius, and the pair loop over the whole tank cost the
-r-z step about a sixth of its time for trades a thousand times weaker there. Mass traded carries its donor's velocity
-(the receiver's velocity relaxes towards it), so the vertical momentum sum(M*w_z) is
-conserved too; the density and hence the pressure are unchanged: what moves is volume
-between neighbours, which the particles then re-space around.
+by its radial excursion over its radius, and a pair loop over the whole tank would spend
+about a sixth of an r-z step on trades a thousand times weaker. Mass traded carries its
+donor's velocity (the receiver's velocity relaxes towards it), so the vertical momentum
+sum(M*w_z) is conserved too; the density and hence the pressure are unchanged: what moves
+is volume between neighbours, which the particles then re-space around.
 """
 
 from __future__ import annotations

@@ -258,8 +258,8 @@ class Simulation:
             refresh_density(nl, p.rho, cst, boundary_only=True)
         interact(p.pos, p.vel, p.rho, p.nb, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.src, nl.flip,
                  nl.shift, nl.fluid_halos, *nl.pairs, cst, nl.slots, nl.slot_rows, self._slot_sums,
-                 self._slot_gradients, self.ace,
-                 self.drho, self.viscmax, self.nfluid, gradient, self.shift_grad, self.shift_divr)
+                 self._slot_gradients, self.ace, self.drho, self.viscmax, self.nfluid, gradient, self.shift_grad,
+                 self.shift_divr)
         self.forces = self._group_forces()
         self.ace[:, p.nb:] += self.gravity[:, None]
 
