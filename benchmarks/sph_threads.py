@@ -17,10 +17,10 @@ KEY=VALUE`` sets a variable in the measured processes (e.g. NUMBA_THREADING_LAYE
     python benchmarks/sph_threads.py --quick    # 3D: 40 steps, r-z: 800 steps; about a minute
     python benchmarks/sph_threads.py --repeat 3 # each pair of runs three times, interleaved
 
-On a machine shared with other work a single run's time moves by 10 % and more from one
-run to the next; ``--repeat N`` runs the one-thread and the default run of each load N
-times, alternating, and takes the median of each (the ratio is the medians' ratio; the
-spread, the largest over the smallest of each set, is printed with it).
+On a machine shared with other work single runs vary with that work; ``--repeat N`` runs
+the one-thread and the default run of each load N times, alternating, and takes the
+median of each (the ratio is the medians' ratio; the spread, the largest over the
+smallest of each set, is printed with it).
 
 The governor's trials of another count take a larger share of a short run (a trial after
 4 windows of 0.1 s, then after 8, 16, ... 64 while trials lose): --quick shows a run's
