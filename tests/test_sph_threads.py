@@ -193,11 +193,7 @@ def test_sums_do_not_depend_on_the_live_thread_count():
     (interactions, shifting) are added per slot in slot order, whoever runs the slot."""
     runs = []
     for live in (1, 2):
-        s = sph.Settings(dim=2, dp=0.02, threads=2, shifting=0.01, neighbour_skin=0.0)  # lists built every step
-        case = sph.Case(2, 0.02)
-        case.add_fluid(sph.fluid_fill(sph.Box((0, 0, 0), (0.3, 0, 0.4)), 0.02, 2), surface=0.4)  # a dam break
-        case.add_boundary("tank", *sph.tank_walls((0, 0, 0), (0.8, 0, 0.6), 0.02, 2, sph.layers_for(s.h, 0.02)))
-        sim = sph.Simulation(case, s)
+        sim = _dam_break(neighbour_skin=0.0)  # lists built every step
         sim.governor.threads = live
         seen = []
         sim.hooks.append(lambda s, t, dt: seen.append(numba.get_num_threads()))
@@ -216,7 +212,10 @@ def test_each_slot_clears_and_sums_only_the_rows_it_writes():
     no slot writes a row it does not clear, and no untouched row is read."""
     from wectool.sph.physics import interact
 
-    for sim in (_rz_float(), _dam_break()):
+    dam = _dam_break()
+    for _ in range(20):
+        dam.step()
+    for sim in (_rz_float(), dam):
         p, nl = sim.particles, sim.neighbours
         assert nl.slots.shape[0] == 3
         full = np.tile([0, p.nb, p.nb, p.n], (2, 1)).astype(np.int64)
@@ -251,13 +250,10 @@ def _rz_float():
     return sim
 
 
-def _dam_break():
-    """A 2D dam break (dp 0.02 m, two slots, shifting), 20 steps on."""
-    s = sph.Settings(dim=2, dp=0.02, threads=2, shifting=0.01)
+def _dam_break(**settings):
+    """A 2D dam break (dp 0.02 m, two slots, shifting; ``settings`` override), at its start."""
+    s = sph.Settings(dim=2, dp=0.02, threads=2, shifting=0.01, **settings)
     case = sph.Case(2, 0.02)
     case.add_fluid(sph.fluid_fill(sph.Box((0, 0, 0), (0.3, 0, 0.4)), 0.02, 2), surface=0.4)
     case.add_boundary("tank", *sph.tank_walls((0, 0, 0), (0.8, 0, 0.6), 0.02, 2, sph.layers_for(s.h, 0.02)))
-    sim = sph.Simulation(case, s)
-    for _ in range(20):
-        sim.step()
-    return sim
+    return sph.Simulation(case, s)
