@@ -6,6 +6,7 @@ hull's exact frustum integrals; the fluid stays at rest), the ring masses' conse
 and the scene rules (axisymmetric only for a hull of revolution heaving in calm water).
 """
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -33,9 +34,11 @@ def _preset_settings(dp):
     return rz_stiffness.axisymmetric_wavebot_settings(dp, DEPTH)
 
 
-def _fixed_float(dp=DP):
+def _fixed_float(dp=DP, coefh=None):
     dev = wavebot()
     s = _preset_settings(dp)
+    if coefh is not None:
+        s = dataclasses.replace(s, coefh=coefh)
     body = RigidBody.from_device(dev, "body", dofs=())
     tank = calm_tank(s, DEPTH, 3.6, body_shape=hull_shape(dev.hull), body=body)
     return dev, tank.simulation()
@@ -47,11 +50,11 @@ def still_run():
     return _still_record(2.0)
 
 
-def _still_record(duration):
-    """The fixed WaveBot of _fixed_float settled 0.5 s, then ``duration`` [s] recorded every 20
-    steps: (device, run, total ring mass before, near-axis (r < 2h) and whole-tank fluid
-    speed maxima [m/s], heave force [N])."""
-    dev, sim = _fixed_float()
+def _still_record(duration, coefh=None):
+    """The fixed WaveBot of _fixed_float (``coefh``: instead of the preset's) settled 0.5 s,
+    then ``duration`` [s] recorded every 20 steps: (device, run, total ring mass before,
+    near-axis (r < 2h) and whole-tank fluid speed maxima [m/s], heave force [N])."""
+    dev, sim = _fixed_float(coefh=coefh)
     mass0 = ring_masses(sim.particles).sum()
     sim.settle(0.5)
     p = sim.particles
@@ -75,10 +78,11 @@ def test_axis_stays_at_rest(still_run):
     assert everywhere.max() < limit, f"fluid speed {everywhere.max():.4f} m/s >= {limit:.4f}"
 
 
-LATTICE_SHEAR = ("the fluid lattice's rows 3-4 dp above the bed start sliding radially in opposite directions "
-                 "about 1.3 s after the settling (e-folding 0.24 s, the same in the planar 2D tank; viscosity slows "
-                 "it, no density diffusion speeds it up); the flow saturates at 0.045-0.05 m/s and turns up at the "
-                 "axis, 1.2-1.3 % of sqrt(g*h)")
+LATTICE_SHEAR = ("alternate rows of the fluid lattice near the bed slide radially in opposite directions from "
+                 "about 1.3 s after the settling (e-folding 0.24 s, the same in the planar 2D tank): the mode keeps "
+                 "every density, and at h/dp 2.12 the pressure's repulsion on the lattice does not resist it (its "
+                 "lattice sum over the odd rows is negative); the flow saturates at 0.045-0.05 m/s and turns up "
+                 "at the axis, 1.2-1.3 % of sqrt(g*h)")
 
 
 @pytest.mark.slow
@@ -88,6 +92,17 @@ def test_axis_stays_at_rest_for_five_seconds():
     fluid stays below 1 % of sqrt(g*h)."""
     near_axis = _still_record(5.0)[3].max()
     limit = 0.01 * math.sqrt(9.81 * DEPTH)
+    assert near_axis < limit, f"near-axis speed {near_axis:.4f} m/s >= {limit:.4f}"
+
+
+@pytest.mark.slow
+def test_axis_stays_at_rest_for_five_seconds_where_the_lattice_resists_sliding_rows():
+    """The tank of test_axis_stays_at_rest_for_five_seconds at h/dp 1.98 (coefh 1.4), where the
+    lattice sum of the pressure's repulsion over the odd rows is positive: no row mode, the
+    near-axis fluid stays below a tenth of the 1 % of sqrt(g*h) for 5 s (its stiffness there is
+    2.4-2.8 % high, which is why the presets keep h/dp 2.12; docs/axisymmetric.md)."""
+    near_axis = _still_record(5.0, coefh=1.4)[3].max()
+    limit = 0.001 * math.sqrt(9.81 * DEPTH)
     assert near_axis < limit, f"near-axis speed {near_axis:.4f} m/s >= {limit:.4f}"
 
 
