@@ -52,7 +52,7 @@ def test_cell_list_matches_brute_force(periodic):
     sim = sph.Simulation(case, s, periodic=planes)
     p = sim.particles
     probe = np.column_stack([rng.uniform(0, length, 200), np.zeros(200), rng.uniform(0, 0.25, 200)])
-    got = output._kernel_sums(sim, probe)[:, 0]
+    got = output.kernel_sums(sim, probe)[:, 0]
     fluid = p.pos[:, p.fluid].T
     shifts = [np.zeros(3)] + ([np.array([length, 0, 0]), np.array([-length, 0, 0])] if periodic else [])
     want = _brute_kernel_sum(probe, fluid, s.h, kernels.alpha_d(s.h, 2), p.mass / p.rho[p.fluid],

@@ -72,13 +72,16 @@ def interpolate(points, npos, nvel, nrho, npres, nw, start, lo, inv, ncx, ncy, n
             out[k, c] = acc[c] / acc[0] if acc[0] > 0 else 0.0
 
 
-def _kernel_sums(sim, points):
+def kernel_sums(sim, points) -> np.ndarray:
+    """(len(points), 5) of :func:`interpolate` at ``points`` (k, 3) [m] of the Simulation
+    ``sim`` now, on its live thread count."""
     if getattr(sim, "device", None) is not None:  # the CUDA backend: the probes' sums from the device
         return sim.device.kernel_sums(sim, points)
     nl = sim.neighbours
     out = np.empty((len(points), 5))
-    interpolate(np.ascontiguousarray(points, dtype=float), nl.pos, nl.vel, nl.rho, nl.p, nl.w,
-                nl.start, *nl.grid.args()[:-1], sim.cell_slack(), sim.cst, out)
+    with sim.live_threads():
+        interpolate(np.ascontiguousarray(points, dtype=float), nl.pos, nl.vel, nl.rho, nl.p, nl.w,
+                    nl.start, *nl.grid.args()[:-1], sim.cell_slack(), sim.cst, out)
     return out
 
 
@@ -104,9 +107,9 @@ def sample(sim, probes) -> dict:
         pt = np.asarray(pr.point, float)
         if pr.kind == "elevation":
             col = np.column_stack([np.full_like(zcol, pt[0]), np.full_like(zcol, pt[1]), zcol])
-            values[pr.name] = np.array([surface_height(_kernel_sums(sim, col)[:, 0], zcol)])
+            values[pr.name] = np.array([surface_height(kernel_sums(sim, col)[:, 0], zcol)])
         else:
-            row = _kernel_sums(sim, pt[None, :])[0]
+            row = kernel_sums(sim, pt[None, :])[0]
             values[pr.name] = row[1:2].copy() if pr.kind == "pressure" else row[2:5].copy()
     return values
 

@@ -100,7 +100,7 @@ class Simulation:
         slots, self.threads_reason, explicit = choose(s.threads, n)  # the run's slots, and why
         self.governor = Governor(slots, adaptive=not explicit)  # the live count (see threads)
         self.device = None  # the CUDA backend's arrays (gpu.launch.DeviceRun), made at its first evaluation
-        with self._threads():
+        with self.live_threads():
             self._neighbour_cells()
             self._evaluate()
 
@@ -108,7 +108,7 @@ class Simulation:
 
     def step(self) -> float:
         """Advance one time step; returns dt [s]."""
-        with self._threads():
+        with self.live_threads():
             self.governor.started()
             dt = self._step()
             self.governor.finished()
@@ -151,8 +151,11 @@ class Simulation:
         return self.governor.slots
 
     @contextmanager
-    def _threads(self):
-        """Run the enclosed kernels on the governor's live count of numba threads."""
+    def live_threads(self):
+        """Run the enclosed kernels on the governor's live count of numba threads, as the step
+        runs its own. Kernels launched between steps (probes, output) use it too: when another
+        process takes a core and the step runs on fewer threads, a region on more wakes a
+        thread onto the busy core and waits for it (15 ms against a 1 ms step at 890 particles)."""
         before = numba.get_num_threads()
         numba.set_num_threads(self.governor.threads)
         try:
@@ -381,7 +384,7 @@ class Simulation:
         self.settled_forces = {name: f / weight for name, f in sums.items()}
         self.particles.vel[:, self.particles.nb:] = 0.0
         self.t = 0.0
-        with self._threads():
+        with self.live_threads():
             self._evaluate()
 
     # -- queries --------------------------------------------------------------------------
@@ -500,7 +503,7 @@ class Simulation:
         self.integrator.restore(state["integrator"])
         # the view and pair lists as built at the last build (older checkpoints: at this state)
         at = (self.built_pos, self.built_ghosts) if "built_pos" in state["arrays"] else None
-        with self._threads():
+        with self.live_threads():
             self._rebuild(at)
         entries = self.neighbours.src.shape[0]
         for name, value in state["view"].items():

@@ -58,7 +58,7 @@ import numpy as np
 from wectool.domain.errors import SceneError, check_range
 from wectool.domain.waves import GRAVITY, wavenumber
 from wectool.sph.damping import full_step
-from wectool.sph.output import interpolate, surface_height
+from wectool.sph.output import kernel_sums, surface_height
 from wectool.sph.stability import (
     ADVICE_BREAKING,
     BreakingWatch,
@@ -567,14 +567,7 @@ profile of the theory). Other options as :class:`Piston`."""
 def column_sums(sim, x: float, z, y: float = 0.0) -> np.ndarray:
     """Fluid kernel sums (the fraction of the kernel filled with water) at heights ``z``
     of the vertical through (x, y)."""
-    col = np.column_stack([np.full_like(z, x), np.full_like(z, y), z])
-    if getattr(sim, "device", None) is not None:  # the CUDA backend: the column's sums from the device
-        return sim.device.kernel_sums(sim, col)[:, 0]
-    nl = sim.neighbours
-    out = np.empty((len(z), 5))
-    interpolate(col, nl.pos, nl.vel, nl.rho, nl.p, nl.w, nl.start, *nl.grid.args()[:-1],
-                sim.cell_slack(), sim.cst, out)
-    return out[:, 0]
+    return kernel_sums(sim, np.column_stack([np.full_like(z, x), np.full_like(z, y), z]))[:, 0]
 
 
 def elevation(sim, x: float, z, y: float = 0.0) -> float:
