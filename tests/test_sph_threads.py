@@ -154,6 +154,37 @@ def test_governor_trials_of_long_steps_take_one_step():
     assert g.settled == 1 and wall < 1.04 * 200 * pace[1], g.steps
 
 
+class WakingClock(FakeClock):
+    """Two threads sharing a core with a busy process: the thread that slept runs ahead
+    of it for its first ``ahead`` steps after waking (0.006 s a step), then falls behind
+    (0.014 s); one thread takes 0.010 s."""
+
+    def __init__(self, ahead):
+        super().__init__({1: 0.010, 2: 0.014})
+        self.ahead, self.since = ahead, 0
+
+    def step(self):
+        self.since = self.since + 1 if self.governor.threads == 2 else 0
+        if self.governor.threads == 2 and self.since <= self.ahead:
+            self.governor.started()
+            self.now += 0.006
+            self.governor.finished()
+            return
+        super().step()
+
+
+def test_governor_reverts_a_trial_that_its_next_window_refutes():
+    """On a loaded core a short trial of two threads wins while the woken thread runs ahead
+    (5 steps), then two threads are 1.4x slower than one: the first whole window at two
+    threads undoes the switch, and over 4000 steps the run stays within 6 % of one thread's
+    time (keeping the trial's count until the next trial would cost 10-15 %)."""
+    clock = WakingClock(ahead=6)
+    clock.governor = g = threads.Governor(2, clock=clock)
+    for _ in range(4000):
+        clock.step()
+    assert g.settled == 1 and clock.now < 1.06 * 4000 * 0.010, (clock.now / 40.0, g.steps, g.switches)
+
+
 def test_governor_follows_the_load_and_steps_through_the_divisors():
     clock = FakeClock({1: 0.010, 2: 0.0056, 4: 0.0031, 8: 0.0020})
     clock.governor = g = threads.Governor(8, clock=clock)

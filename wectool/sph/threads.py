@@ -15,7 +15,10 @@ the slots and picks the divisor by measured wall time per step. It measures wind
 about ``WINDOW`` s (two steps at least), tries a neighbouring count for a quarter window (one
 step at least) every so often (after
 the first window, then at an interval that doubles while the trials lose, up to
-``LAST_PROBE`` windows) and keeps the faster. On
+``LAST_PROBE`` windows) and keeps the faster, if the new count's first whole window
+confirms it (a thread that has slept runs ahead of a busy process for a while after it
+wakes, so a short trial of more threads can win on a loaded core and the steady state
+lose). On
 quiet cores it keeps them all; when another process takes a core, a thread that waits for
 the one sharing a core makes every parallel region slower than one thread, and the
 governor falls back to fewer threads. An explicit count (option or environment) fixes the
@@ -97,6 +100,7 @@ class Governor:
         self.steps = dict.fromkeys(self.candidates, 0)  # steps run at each count
         self.switches = 0
         self._upward = False  # the direction of the next trial
+        self._confirm = None  # (count left, interval then) until the new count's first window ends
         self._clock, self._t0, self._n = clock, None, 0
 
     def started(self) -> None:
@@ -117,12 +121,21 @@ class Governor:
         self._t0, self._n = None, 0
         if trial:  # a trial window ended: keep the faster
             if self.pace[self.threads] < (1.0 - self.MARGIN) * self.pace[self.settled]:
+                self._confirm = (self.settled, self.interval)
                 self.settled, self.interval = self.threads, self.FIRST_PROBE
                 self.switches += 1
             else:
                 self.interval = min(2 * self.interval, self.LAST_PROBE)
             self.threads, self.wait = self.settled, self.interval
             return
+        if self._confirm is not None:  # the new count's first whole window confirms the trial or not
+            left, interval = self._confirm
+            self._confirm = None
+            if self.pace[self.settled] > (1.0 + self.MARGIN) * self.pace[left]:
+                self.settled = self.threads = left
+                self.interval = self.wait = min(2 * interval, self.LAST_PROBE)
+                self.switches += 1
+                return
         self.wait -= 1
         if self.wait <= 0:
             self.threads = self._neighbour()
