@@ -85,6 +85,12 @@ def kernel_sums(sim, points) -> np.ndarray:
     return out
 
 
+def column_sums(sim, x: float, z, y: float = 0.0) -> np.ndarray:
+    """Fluid kernel sums (the fraction of the kernel filled with water) at heights ``z``
+    of the vertical through (x, y)."""
+    return kernel_sums(sim, np.column_stack([np.full_like(z, x), np.full_like(z, y), z]))[:, 0]
+
+
 def surface_height(sum_w, z) -> float:
     """Highest z (z ascending) where the kernel sum crosses 0.5; nan if never."""
     above = sum_w >= 0.5
@@ -106,8 +112,7 @@ def sample(sim, probes) -> dict:
     for pr in probes:
         pt = np.asarray(pr.point, float)
         if pr.kind == "elevation":
-            col = np.column_stack([np.full_like(zcol, pt[0]), np.full_like(zcol, pt[1]), zcol])
-            values[pr.name] = np.array([surface_height(kernel_sums(sim, col)[:, 0], zcol)])
+            values[pr.name] = np.array([surface_height(column_sums(sim, pt[0], zcol, pt[1]), zcol)])
         else:
             row = kernel_sums(sim, pt[None, :])[0]
             values[pr.name] = row[1:2].copy() if pr.kind == "pressure" else row[2:5].copy()

@@ -58,7 +58,7 @@ import numpy as np
 from wectool.domain.errors import SceneError, check_range
 from wectool.domain.waves import GRAVITY, wavenumber
 from wectool.sph.damping import full_step
-from wectool.sph.output import kernel_sums, surface_height
+from wectool.sph.output import column_sums, surface_height
 from wectool.sph.stability import (
     ADVICE_BREAKING,
     BreakingWatch,
@@ -562,12 +562,6 @@ profile of the theory). Other options as :class:`Piston`."""
         gx, gz = self._ghost0[0], self._ghost0[2]
         p.ghost[0, idx] = c * gx + s * gz
         p.ghost[2, idx] = -s * gx + c * gz
-
-
-def column_sums(sim, x: float, z, y: float = 0.0) -> np.ndarray:
-    """Fluid kernel sums (the fraction of the kernel filled with water) at heights ``z``
-    of the vertical through (x, y)."""
-    return kernel_sums(sim, np.column_stack([np.full_like(z, x), np.full_like(z, y), z]))[:, 0]
 
 
 def elevation(sim, x: float, z, y: float = 0.0) -> float:
