@@ -115,9 +115,13 @@ class FakeClock:
     def __call__(self):
         return self.now
 
+    def seconds(self) -> float:
+        """The next step's wall time [s]."""
+        return self.pace[self.governor.threads]
+
     def step(self):
         self.governor.started()
-        self.now += self.pace[self.governor.threads]
+        self.now += self.seconds()
         self.governor.finished()
 
 
@@ -163,19 +167,14 @@ class WakingClock(FakeClock):
         super().__init__({1: 0.010, 2: 0.014})
         self.ahead, self.since = ahead, 0
 
-    def step(self):
+    def seconds(self) -> float:
         self.since = self.since + 1 if self.governor.threads == 2 else 0
-        if self.governor.threads == 2 and self.since <= self.ahead:
-            self.governor.started()
-            self.now += 0.006
-            self.governor.finished()
-            return
-        super().step()
+        return 0.006 if 0 < self.since <= self.ahead else super().seconds()
 
 
 def test_governor_reverts_a_trial_that_its_next_window_refutes():
     """On a loaded core a short trial of two threads wins while the woken thread runs ahead
-    (5 steps), then two threads are 1.4x slower than one: the first whole window at two
+    (its first 6 steps), then two threads are 1.4x slower than one: the first whole window at two
     threads undoes the switch, and over 4000 steps the run stays within 6 % of one thread's
     time (keeping the trial's count until the next trial would cost 10-15 %)."""
     clock = WakingClock(ahead=6)
