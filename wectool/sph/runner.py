@@ -155,7 +155,7 @@ class Simulation:
         """Run the enclosed kernels on the governor's live count of numba threads, as the step
         runs its own. Kernels launched between steps (probes, output) use it too: when another
         process takes a core and the step runs on fewer threads, a region on more wakes a
-        thread onto the busy core and waits for it (15 ms against a 1 ms step at 890 particles)."""
+        thread onto the busy core and waits for it, for longer than the step itself takes."""
         before = numba.get_num_threads()
         numba.set_num_threads(self.governor.threads)
         try:
